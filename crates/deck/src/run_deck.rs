@@ -366,11 +366,14 @@ pub fn parse_run_deck(text: &str, path: &Path, sets: &[String]) -> Result<RunDec
                 *slot = q.value;
             }
         }
-        if let Some((l, _)) = v.opt_choice("limiter", &["christensen", "none"])? {
-            viscosity.limiter = if l == "none" {
-                Limiter::None
-            } else {
-                Limiter::Christensen
+        if let Some((l, _)) = v.opt_choice(
+            "limiter",
+            &["christensen", "christensen_whole_jump", "none"],
+        )? {
+            viscosity.limiter = match l {
+                "none" => Limiter::None,
+                "christensen_whole_jump" => Limiter::ChristensenWholeJump,
+                _ => Limiter::Christensen,
             };
         }
         v.finish()?;

@@ -41,8 +41,15 @@ use crate::vec2::Vec2;
 pub enum Limiter {
     /// Full viscosity on every compressing edge (ψ = 0).
     None,
-    /// Christensen-type ψ from the neighbouring edges' velocity gradients (default).
+    /// Christensen-type ψ from the neighbouring edges' velocity gradients (default); in the
+    /// tensor viscosity it removes the fraction ψ of the edge's *longitudinal* velocity jump
+    /// only, the shear along the edge keeps its viscosity ([`limited_edge_jump`]).
     Christensen,
+    /// The same ψ, scaling the tensor viscosity's whole edge jump (shear included) by
+    /// `1 − ψ` (the form before wip4/nohrz; with it the r–z Noh axis column shears and
+    /// inverts at n = 100, theory.md §5). The edge viscosity is longitudinal, so for it the
+    /// two forms are the same.
+    ChristensenWholeJump,
 }
 
 /// Which artificial viscosity.
@@ -188,6 +195,35 @@ pub fn edge_limiter(
         .clamp(0.0, 1.0)
 }
 
+/// The limited velocity jump of edge `k` (points k → k+1) for the tensor viscosity, and the
+/// factor that multiplies it: with [`Limiter::Christensen`] `(Δu − ψ (Δu·ê) ê, 1)`, only the
+/// longitudinal part that ψ judges is limited (ψ compares longitudinal gradients and says
+/// nothing about the shear along the edge); with [`Limiter::ChristensenWholeJump`]
+/// `(Δu, 1 − ψ)`. `inv_len = 1/|Δx|` (0 for a degenerate edge), `psi` from [`edge_limiter`]
+/// (0 without limiter, which gives `(Δu, 1)`).
+#[inline(always)]
+pub fn limited_edge_jump(
+    x: &[Vec2; 4],
+    u: &[Vec2; 4],
+    k: usize,
+    inv_len: f64,
+    psi: f64,
+    limiter: Limiter,
+) -> (Vec2, f64) {
+    let k1 = (k + 1) & 3;
+    let du = u[k1] - u[k];
+    if !(psi > 0.0) {
+        return (du, 1.0);
+    }
+    match limiter {
+        Limiter::Christensen => {
+            let e = (x[k1] - x[k]) * inv_len;
+            (du - e * (psi * du.dot(e)), 1.0)
+        }
+        Limiter::ChristensenWholeJump | Limiter::None => (du, 1.0 - psi),
+    }
+}
+
 /// Add the edge-viscosity corner forces; returns `(q, du)`: the zone's largest edge
 /// viscous pressure `μ|Δu|` (Pa) and largest compressive `|Δu|` (m/s) for the time step.
 /// `x`, `u` are the zone's points; `far(k)` gives edge `k`'s far points (for the limiter).
@@ -223,7 +259,9 @@ pub fn add_edge_viscosity(
         }
         let psi = match p.limiter {
             Limiter::None => 0.0,
-            Limiter::Christensen => edge_limiter(x, u, k, 1.0 / dx_len, &far),
+            Limiter::Christensen | Limiter::ChristensenWholeJump => {
+                edge_limiter(x, u, k, 1.0 / dx_len, &far)
+            }
         };
         if psi >= 1.0 {
             continue;

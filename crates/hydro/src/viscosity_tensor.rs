@@ -12,8 +12,12 @@
 //!   motion (`r` the corner's aspect ratio, oriented by the mean corner velocity) and the
 //!   velocity jump `δ = max(|u₁+u₂−u₀−u₃|, |u₂+u₃−u₀−u₁|)` across the corner;
 //! - `μ = ρ ℓ [c₂ (γ_q+1)/4 δ + √((c₂ (γ_q+1)/4 δ)² + (c₁ c)²)]`;
-//! - the edge "fluxes" `Q₁ = μ (1−ψ₁)(u_p − u_p₁)/|e₁|`, `Q₂ = μ (1−ψ₂)(u_p₂ − u_p)/|e₂|`
-//!   (ψ the Christensen-type limiter of each edge, 0 without limiter);
+//! - the edge "fluxes" `Q₁ = μ L₁(u_p − u_p₁)/|e₁|`, `Q₂ = μ L₂(u_p₂ − u_p)/|e₂|`, with
+//!   `L(Δu) = Δu − ψ (Δu·ê) ê` (ψ the Christensen-type limiter of the edge, 0 without
+//!   limiter): ψ judges only the longitudinal gradient, so it removes only the longitudinal
+//!   part of the jump and the shear along the edge keeps its viscosity
+//!   ([`crate::viscosity::limited_edge_jump`]; `Limiter::ChristensenWholeJump`, the
+//!   earlier form, scales the whole jump by `1 − ψ`);
 //! - the side force of edge `s` (p → p₂) collects the two corners at its ends,
 //!   `σ_s = [w_{c₁}(Q₂ + cos θ_{c₁} Q₁) + w_{c₂}(Q₁ + cos θ_{c₂} Q₂)] / |e_s|`,
 //!   `w = A_c / sin²θ` (0 for a degenerate angle), and the corner force is `σ_s − σ_{s−1}`
@@ -24,7 +28,7 @@
 
 use crate::geometry::ZoneGeom;
 use crate::vec2::Vec2;
-use crate::viscosity::{edge_limiter, FarPoints, Limiter, ViscosityParams};
+use crate::viscosity::{edge_limiter, limited_edge_jump, FarPoints, Limiter, ViscosityParams};
 
 /// Add the tensor-viscosity corner forces; returns `(q, du)`: the zone's largest
 /// viscous pressure `ρ [a + √(a² + (c₁c)²)] δ` (Pa) and largest corner velocity jump `δ`
@@ -72,20 +76,19 @@ pub fn add_tensor_viscosity(
         inv_e[k] = if elen[k] > 1e-300 { 1.0 / elen[k] } else { 0.0 };
     }
     let mut psi = [0.0; 4];
-    if p.limiter == Limiter::Christensen {
+    if p.limiter != Limiter::None {
         for k in 0..4 {
             if (comp[k] || comp[(k + 1) & 3]) && inv_e[k] > 0.0 {
                 psi[k] = edge_limiter(x, u, k, inv_e[k], far);
             }
         }
     }
-    // Edge k's velocity jump u_{k+1} − u_k and limiter factor 1 − ψ_k, shared by the
-    // corners at its two ends.
+    // Edge k's velocity jump u_{k+1} − u_k, limited (`limited_edge_jump`), and its factor,
+    // shared by the corners at its two ends.
     let mut edu = [Vec2::ZERO; 4];
     let mut keep = [0.0; 4];
     for k in 0..4 {
-        edu[k] = u[(k + 1) & 3] - u[k];
-        keep[k] = 1.0 - psi[k];
+        (edu[k], keep[k]) = limited_edge_jump(x, u, k, inv_e[k], psi[k], p.limiter);
     }
     let q2 = p.quadratic * 0.25 * (p.gamma + 1.0);
     let q1c = p.linear * c;

@@ -266,6 +266,7 @@ impl RunDeck {
             "  limiter = {}{}",
             match v.limiter {
                 Limiter::Christensen => "christensen",
+                Limiter::ChristensenWholeJump => "christensen_whole_jump",
                 Limiter::None => "none",
             },
             mark(v.limiter == dv.limiter)
