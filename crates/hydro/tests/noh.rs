@@ -39,14 +39,13 @@ fn exact(r: f64, rz: bool) -> f64 {
     }
 }
 
-/// Planar runs use the Christensen-type limiter; r–z runs do not: with it, the column of
-/// zones on the axis is sheared and squeezed, cools, and inverts at n = 100 (theory.md §5);
-/// `noh_spherical_rz_with_limiter_converges_on_coarse_meshes` runs it at n = 25 and 50.
+/// Both geometries use the default viscosity: tensor, Christensen-type limiter on the
+/// longitudinal part of the edge jumps (theory.md §5).
 pub fn run_noh(n: usize, geometry: Geometry) -> NohResult {
-    run_noh_with(n, geometry, geometry == Geometry::Planar, 0.5)
+    run_noh_with(n, geometry, Limiter::Christensen, 0.5)
 }
 
-pub fn run_noh_with(n: usize, geometry: Geometry, limiter: bool, alpha: f64) -> NohResult {
+pub fn run_noh_with(n: usize, geometry: Geometry, limiter: Limiter, alpha: f64) -> NohResult {
     let rz = geometry == Geometry::Rz;
     let mesh = block(n, n, 0.0, 1.0, 0.0, 1.0, Grading::UNIFORM).unwrap();
     let bodies = vec![gas_body(
@@ -73,11 +72,7 @@ pub fn run_noh_with(n: usize, geometry: Geometry, limiter: bool, alpha: f64) -> 
         alpha,
         sound_speed_min: 0.1,
     };
-    problem.viscosity.limiter = if limiter {
-        Limiter::Christensen
-    } else {
-        Limiter::None
-    };
+    problem.viscosity.limiter = limiter;
     problem.controls.dt_init = 1e-3 / n as f64;
     let mut sim = Simulation::new(problem).unwrap();
     let e0 = sim.energy();
@@ -139,6 +134,12 @@ fn noh_cylindrical_planar_converges_and_conserves_energy() {
     );
 }
 
+/// The r–z case with the default limiter, n = 25, 50, 100 (`SPALL_SLOW=1` adds 200): L1 of
+/// the density against the exact solution, observed order, the post-shock density, and
+/// against the unlimited viscosity on the same meshes (measured L1 1.580 / 0.826 / 0.413
+/// against 2.383 / 1.290 / 0.652). Before the limiter was restricted to the longitudinal
+/// part of the edge jump, the axis column sheared and a zone next to the axis inverted at
+/// n = 100, t = 0.318 (theory.md §5).
 #[test]
 fn noh_spherical_rz_converges() {
     let mut ns = vec![25, 50, 100];
@@ -148,11 +149,11 @@ fn noh_spherical_rz_converges() {
     let res = study(Geometry::Rz, &ns);
     let l1: Vec<f64> = res.iter().map(|r| r.l1).collect();
     let ord = orders(&l1);
-    assert!(ord.iter().all(|&o| o > 0.8), "orders {ord:?}");
+    assert!(ord.iter().all(|&o| o > 0.85), "orders {ord:?}");
     let last = res.last().unwrap();
-    assert!(last.l1 < 0.8, "L1 {}", last.l1);
+    assert!(last.l1 < 0.45, "L1 {}", last.l1);
     assert!(
-        (last.rho_center_band - 64.0).abs() < 10.0,
+        (last.rho_center_band - 64.0).abs() < 6.0,
         "post-shock density {}",
         last.rho_center_band
     );
@@ -161,35 +162,44 @@ fn noh_spherical_rz_converges() {
         res.windows(2).all(|w| w[1].energy_rel < w[0].energy_rel),
         "energy errors must fall"
     );
-}
-
-/// The r–z case with the limiter on, on the meshes where it runs (n = 25, 50; at n = 100 a
-/// zone next to the axis inverts at t ≈ 0.32, theory.md §5): it must converge at first
-/// order and be more accurate than the unlimited viscosity on the same mesh.
-#[test]
-fn noh_spherical_rz_with_limiter_converges_on_coarse_meshes() {
-    let ns = [25, 50];
-    let lim: Vec<NohResult> = ns
-        .iter()
-        .map(|&n| run_noh_with(n, Geometry::Rz, true, 0.5))
-        .collect();
+    // The unlimited viscosity converges too, and less accurately on every mesh.
     let full: Vec<NohResult> = ns
         .iter()
-        .map(|&n| run_noh_with(n, Geometry::Rz, false, 0.5))
+        .map(|&n| run_noh_with(n, Geometry::Rz, Limiter::None, 0.5))
         .collect();
-    for ((n, a), b) in ns.iter().zip(&lim).zip(&full) {
+    for ((n, a), b) in ns.iter().zip(&res).zip(&full) {
         eprintln!(
-            "noh Rz limiter n={n}: L1(rho) = {:.4e} (no limiter {:.4e}), mean rho in 0.05<r<0.15 = {:.3}, |dE|/E = {:.2e}, cycles = {}",
-            a.l1, b.l1, a.rho_center_band, a.energy_rel, a.cycles
+            "noh Rz no limiter n={n}: L1(rho) = {:.4e}, mean rho in 0.05<r<0.15 = {:.3}, |dE|/E = {:.2e}, cycles = {}",
+            b.l1, b.rho_center_band, b.energy_rel, b.cycles
         );
         assert!(a.l1 < b.l1, "n={n}: limiter L1 {} vs {}", a.l1, b.l1);
     }
-    let l1: Vec<f64> = lim.iter().map(|r| r.l1).collect();
+    let l1: Vec<f64> = full.iter().map(|r| r.l1).collect();
     let ord = orders(&l1);
-    eprintln!("noh Rz limiter observed order: {ord:?}");
+    eprintln!("noh Rz no limiter observed orders: {ord:?}");
     assert!(ord.iter().all(|&o| o > 0.8), "orders {ord:?}");
-    assert!(
-        lim.windows(2).all(|w| w[1].energy_rel < w[0].energy_rel),
-        "energy errors must fall"
-    );
+}
+
+/// The earlier limiter form (`ChristensenWholeJump`, the whole edge jump scaled by 1 − ψ) on
+/// the meshes where it runs (n = 25, 50; at n = 100 a zone next to the axis inverts at
+/// t ≈ 0.32, theory.md §5): it converges at first order, less accurately than the default.
+#[test]
+fn noh_spherical_rz_whole_jump_limiter_on_coarse_meshes() {
+    let ns = [25, 50];
+    let whole: Vec<NohResult> = ns
+        .iter()
+        .map(|&n| run_noh_with(n, Geometry::Rz, Limiter::ChristensenWholeJump, 0.5))
+        .collect();
+    let dflt: Vec<NohResult> = ns.iter().map(|&n| run_noh(n, Geometry::Rz)).collect();
+    for ((n, a), b) in ns.iter().zip(&whole).zip(&dflt) {
+        eprintln!(
+            "noh Rz whole-jump limiter n={n}: L1(rho) = {:.4e} (default {:.4e}), mean rho in 0.05<r<0.15 = {:.3}, |dE|/E = {:.2e}, cycles = {}",
+            a.l1, b.l1, a.rho_center_band, a.energy_rel, a.cycles
+        );
+        assert!(b.l1 < a.l1, "n={n}: default L1 {} vs {}", b.l1, a.l1);
+    }
+    let l1: Vec<f64> = whole.iter().map(|r| r.l1).collect();
+    let ord = orders(&l1);
+    eprintln!("noh Rz whole-jump limiter observed order: {ord:?}");
+    assert!(ord.iter().all(|&o| o > 0.8), "orders {ord:?}");
 }
