@@ -237,4 +237,50 @@ mod tests {
             assert!(f.iter().all(|v| v.length() < 1e-14), "{f:?}");
         }
     }
+
+    /// Uniform compression along x with a shear `u_y ∝ x`: the x edges' longitudinal
+    /// gradient is linear (ψ = 1), so the default limiter removes their longitudinal jump
+    /// and keeps the shear's viscosity (dissipative, zero-sum); the whole-jump form removes
+    /// both and leaves no force. Pure uniform compression gives no force with either.
+    #[test]
+    fn the_default_limiter_keeps_the_shear_along_a_smoothly_compressing_edge() {
+        let shear = square_stencil(|x| Vec2::new(-0.3 * x.x, 0.5 * x.x));
+        let g = compute_zone_geometry(&shear.x, false);
+        let run = |st: &EdgeStencil, limiter| {
+            let p = ViscosityParams {
+                limiter,
+                ..ViscosityParams::default()
+            };
+            let mut f = [Vec2::ZERO; 4];
+            add_tensor_viscosity(&g, &st.x, &st.u, |k| st.far(k), 1.0, 1.0, &p, &mut f);
+            f
+        };
+        let f = run(&shear, Limiter::Christensen);
+        assert!((f[0] + f[1] + f[2] + f[3]).length() < 1e-14);
+        let power: f64 = (0..4).map(|k| f[k].dot(shear.u[k])).sum();
+        assert!(power < -1e-3, "power {power}");
+        // Only the shear is resisted: the forces are along y.
+        assert!(f.iter().all(|v| v.x.abs() < 1e-14), "{f:?}");
+        let f = run(&shear, Limiter::ChristensenWholeJump);
+        assert!(f.iter().all(|v| v.length() < 1e-14), "{f:?}");
+        let compress = square_stencil(|x| x * -0.3);
+        for limiter in [Limiter::Christensen, Limiter::ChristensenWholeJump] {
+            let f = run(&compress, limiter);
+            assert!(f.iter().all(|v| v.length() < 1e-14), "{limiter:?}: {f:?}");
+        }
+        // The limited jump: its longitudinal part scaled by 1 − ψ, its shear part kept.
+        let psi = 0.25;
+        let (du, keep) = limited_edge_jump(&shear.x, &shear.u, 0, 1.0, psi, Limiter::Christensen);
+        assert_eq!(keep, 1.0);
+        assert!((du.x - 0.75 * -0.3).abs() < 1e-15 && (du.y - 0.5).abs() < 1e-15);
+        let (du, keep) = limited_edge_jump(
+            &shear.x,
+            &shear.u,
+            0,
+            1.0,
+            psi,
+            Limiter::ChristensenWholeJump,
+        );
+        assert_eq!((du, keep), (Vec2::new(-0.3, 0.5), 0.75));
+    }
 }
