@@ -146,6 +146,26 @@ fn noh_decks_move_inward_radially_with_axis_and_symmetry_conditions() {
 }
 
 #[test]
+fn viscosity_limiter_choices_map_to_the_hydro_limiters() {
+    use hydro::Limiter;
+    assert_eq!(
+        parse(SMALL, &[]).unwrap().problem.viscosity.limiter,
+        Limiter::Christensen
+    );
+    for (word, limiter) in [
+        ("christensen", Limiter::Christensen),
+        ("christensen_whole_jump", Limiter::ChristensenWholeJump),
+        ("none", Limiter::None),
+    ] {
+        let set = format!("viscosity.limiter={word}");
+        let d = parse(SMALL, &[set.as_str()]).unwrap();
+        assert_eq!(d.problem.viscosity.limiter, limiter, "{word}");
+    }
+    let err = parse(SMALL, &["viscosity.limiter=whole"]).unwrap_err();
+    assert!(err.to_string().contains("christensen_whole_jump"), "{err}");
+}
+
+#[test]
 fn velocities_speed_direction_and_units() {
     let text = SMALL.replace(
         "pressure = \"1 bar\"",
