@@ -12,8 +12,12 @@
 //!   motion (`r` the corner's aspect ratio, oriented by the mean corner velocity) and the
 //!   velocity jump `δ = max(|u₁+u₂−u₀−u₃|, |u₂+u₃−u₀−u₁|)` across the corner;
 //! - `μ = ρ ℓ [c₂ (γ_q+1)/4 δ + √((c₂ (γ_q+1)/4 δ)² + (c₁ c)²)]`;
-//! - the edge "fluxes" `Q₁ = μ (1−ψ₁)(u_p − u_p₁)/|e₁|`, `Q₂ = μ (1−ψ₂)(u_p₂ − u_p)/|e₂|`
-//!   (ψ the Christensen-type limiter of each edge, 0 without limiter);
+//! - the edge "fluxes" `Q₁ = μ L₁(u_p − u_p₁)/|e₁|`, `Q₂ = μ L₂(u_p₂ − u_p)/|e₂|`, with
+//!   `L(Δu) = Δu − ψ (Δu·ê) ê` (ψ the Christensen-type limiter of the edge, 0 without
+//!   limiter): ψ judges only the longitudinal gradient, so it removes only the longitudinal
+//!   part of the jump and the shear along the edge keeps its viscosity
+//!   ([`crate::viscosity::limited_edge_jump`]; `Limiter::ChristensenWholeJump`, the
+//!   earlier form, scales the whole jump by `1 − ψ`);
 //! - the side force of edge `s` (p → p₂) collects the two corners at its ends,
 //!   `σ_s = [w_{c₁}(Q₂ + cos θ_{c₁} Q₁) + w_{c₂}(Q₁ + cos θ_{c₂} Q₂)] / |e_s|`,
 //!   `w = A_c / sin²θ` (0 for a degenerate angle), and the corner force is `σ_s − σ_{s−1}`
@@ -24,7 +28,7 @@
 
 use crate::geometry::ZoneGeom;
 use crate::vec2::Vec2;
-use crate::viscosity::{edge_limiter, FarPoints, Limiter, ViscosityParams};
+use crate::viscosity::{edge_limiter, limited_edge_jump, FarPoints, Limiter, ViscosityParams};
 
 /// Add the tensor-viscosity corner forces; returns `(q, du)`: the zone's largest
 /// viscous pressure `ρ [a + √(a² + (c₁c)²)] δ` (Pa) and largest corner velocity jump `δ`
@@ -72,20 +76,19 @@ pub fn add_tensor_viscosity(
         inv_e[k] = if elen[k] > 1e-300 { 1.0 / elen[k] } else { 0.0 };
     }
     let mut psi = [0.0; 4];
-    if p.limiter == Limiter::Christensen {
+    if p.limiter != Limiter::None {
         for k in 0..4 {
             if (comp[k] || comp[(k + 1) & 3]) && inv_e[k] > 0.0 {
                 psi[k] = edge_limiter(x, u, k, inv_e[k], far);
             }
         }
     }
-    // Edge k's velocity jump u_{k+1} − u_k and limiter factor 1 − ψ_k, shared by the
-    // corners at its two ends.
+    // Edge k's velocity jump u_{k+1} − u_k, limited (`limited_edge_jump`), and its factor,
+    // shared by the corners at its two ends.
     let mut edu = [Vec2::ZERO; 4];
     let mut keep = [0.0; 4];
     for k in 0..4 {
-        edu[k] = u[(k + 1) & 3] - u[k];
-        keep[k] = 1.0 - psi[k];
+        (edu[k], keep[k]) = limited_edge_jump(x, u, k, inv_e[k], psi[k], p.limiter);
     }
     let q2 = p.quadratic * 0.25 * (p.gamma + 1.0);
     let q1c = p.linear * c;
@@ -233,5 +236,51 @@ mod tests {
             add_tensor_viscosity(&g, &st.x, &st.u, |k| st.far(k), 1.0, 1.0, &p, &mut f);
             assert!(f.iter().all(|v| v.length() < 1e-14), "{f:?}");
         }
+    }
+
+    /// Uniform compression along x with a shear `u_y ∝ x`: the x edges' longitudinal
+    /// gradient is linear (ψ = 1), so the default limiter removes their longitudinal jump
+    /// and keeps the shear's viscosity (dissipative, zero-sum); the whole-jump form removes
+    /// both and leaves no force. Pure uniform compression gives no force with either.
+    #[test]
+    fn the_default_limiter_keeps_the_shear_along_a_smoothly_compressing_edge() {
+        let shear = square_stencil(|x| Vec2::new(-0.3 * x.x, 0.5 * x.x));
+        let g = compute_zone_geometry(&shear.x, false);
+        let run = |st: &EdgeStencil, limiter| {
+            let p = ViscosityParams {
+                limiter,
+                ..ViscosityParams::default()
+            };
+            let mut f = [Vec2::ZERO; 4];
+            add_tensor_viscosity(&g, &st.x, &st.u, |k| st.far(k), 1.0, 1.0, &p, &mut f);
+            f
+        };
+        let f = run(&shear, Limiter::Christensen);
+        assert!((f[0] + f[1] + f[2] + f[3]).length() < 1e-14);
+        let power: f64 = (0..4).map(|k| f[k].dot(shear.u[k])).sum();
+        assert!(power < -1e-3, "power {power}");
+        // Only the shear is resisted: the forces are along y.
+        assert!(f.iter().all(|v| v.x.abs() < 1e-14), "{f:?}");
+        let f = run(&shear, Limiter::ChristensenWholeJump);
+        assert!(f.iter().all(|v| v.length() < 1e-14), "{f:?}");
+        let compress = square_stencil(|x| x * -0.3);
+        for limiter in [Limiter::Christensen, Limiter::ChristensenWholeJump] {
+            let f = run(&compress, limiter);
+            assert!(f.iter().all(|v| v.length() < 1e-14), "{limiter:?}: {f:?}");
+        }
+        // The limited jump: its longitudinal part scaled by 1 − ψ, its shear part kept.
+        let psi = 0.25;
+        let (du, keep) = limited_edge_jump(&shear.x, &shear.u, 0, 1.0, psi, Limiter::Christensen);
+        assert_eq!(keep, 1.0);
+        assert!((du.x - 0.75 * -0.3).abs() < 1e-15 && (du.y - 0.5).abs() < 1e-15);
+        let (du, keep) = limited_edge_jump(
+            &shear.x,
+            &shear.u,
+            0,
+            1.0,
+            psi,
+            Limiter::ChristensenWholeJump,
+        );
+        assert_eq!((du, keep), (Vec2::new(-0.3, 0.5), 0.75));
     }
 }
