@@ -25,8 +25,9 @@
 //! 7. **Failure** [4.37]: `ξ ≥ ξF` or `T ≥ Tm(ψ)` (where `Y = 0`) — permanent: zero deviator,
 //!    zero shear modulus and no tension (`P ≥ 0`) from then on. A failed point's voids are no
 //!    longer advanced by the growth law; they close freely under compression (ξ decreases
-//!    until the matrix is back at its reference density, no compaction resistance) and are
-//!    otherwise frozen.
+//!    until the matrix carries pressure, no compaction resistance) and open freely under
+//!    expansion: ξ is the fraction that puts the matrix at its zero-pressure density at the
+//!    step's energy (a torn zone is a gap, not a stretched matrix; ξ → 1 as it opens).
 
 use core::cell::Cell;
 
@@ -46,6 +47,12 @@ use crate::temperature::{
 use crate::tensor::Sym2;
 use crate::viscosity::Viscosity;
 use crate::{growth, hollow_sphere};
+
+/// Newton iterations allowed for a failed point's zero-pressure matrix density.
+const GAP_NEWTON_MAX: usize = 30;
+/// The largest void fraction of a failed point opening as a gap (`1 − ξ` stays ≥ 1e-9, so
+/// the matrix density `ρ/(1−ξ)` stays finite).
+const XI_GAP_MAX: f64 = 1.0 - 1e-9;
 
 /// A ductile metal.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -599,9 +606,18 @@ impl Metal {
                 }
             }
             (Some(_), true) => {
-                // failed: voids close freely in compression (matrix not compressed past ρs0)
-                let closed = (1.0 - rho1 / rho_s_ref).max(0.0);
-                let xi = xi_n.min(closed);
+                // failed: no tension and no compaction resistance. The voids take the
+                // fraction at which the matrix sits at its zero-pressure density at the
+                // step's energy: they close freely under compression (down to 0, after
+                // which the matrix carries pressure again) and open freely under expansion
+                // (a torn zone is a gap, not a stretched matrix, so its temperature does not
+                // fall along the isentrope of an ever-expanding matrix to the 1 K floor).
+                let e_zero = match rule {
+                    EnergyRule::Given(e1) => e1,
+                    EnergyRule::Trapezoid { e_explicit, .. } => e_explicit,
+                };
+                let rho_gap = self.gap_matrix_density(e_zero);
+                let xi = (1.0 - rho1 / rho_gap).clamp(0.0, XI_GAP_MAX);
                 xi_rate = (xi - xi_n) / dt;
                 xi
             }
@@ -808,6 +824,34 @@ impl Metal {
     /// A failed point carries no tension: P1 = 0, and with the trapezoidal rule E1 = E* (the
     /// end-of-step half of the pressure work vanishes with P1).
     #[inline]
+    /// The matrix density of a failed point: where `P_s(ρs, E) = 0` at energy `e` (kg/m³),
+    /// by Newton's method from ρs0 (`∂P_s/∂ρ > 0`; a few iterations: the root is within the
+    /// thermal expansion ψ ≈ −Γ E/c0² of ρs0). Where there is no such root or Newton does not
+    /// settle (an energy so high that the matrix is in compression at any density the EOS
+    /// accepts), ρs0: the voids then close to, and open to, the reference matrix.
+    fn gap_matrix_density(&self, e: f64) -> f64 {
+        let rho_ref = self.eos.rho0;
+        let mut rho = rho_ref;
+        for _ in 0..GAP_NEWTON_MAX {
+            let Ok(ps) = self.eos.pressure_slopes(rho, e) else {
+                return rho_ref;
+            };
+            if !(ps.dp_drho > 0.0) {
+                return rho_ref;
+            }
+            let step = ps.pressure / ps.dp_drho;
+            let next = rho - step;
+            if !(next > 0.0) || !next.is_finite() {
+                return rho_ref;
+            }
+            rho = next;
+            if step.abs() <= 1e-12 * rho {
+                return rho;
+            }
+        }
+        rho_ref
+    }
+
     fn no_tension(&self, end: EndState, rule: EnergyRule) -> EndState {
         let energy = match rule {
             EnergyRule::Given(e1) => e1,
@@ -1194,6 +1238,58 @@ mod tests {
         assert_eq!(s.void_fraction, 0.0);
         assert!(s.pressure > 1e8, "{}", s.pressure);
         assert_eq!(s.stress_dev, Sym2::ZERO);
+    }
+
+    /// A failed point pulled apart opens as a gap: its voids take the extra volume, the
+    /// matrix stays at its zero-pressure density at the current energy (`P_s(ρs, E) = 0`,
+    /// checked on the EOS itself), so the aggregate carries no tension and the temperature
+    /// stays where it was instead of following an expanding matrix's isentrope to the floor.
+    #[test]
+    fn a_failed_point_in_expansion_opens_as_a_gap_at_zero_pressure() {
+        let m = al1100_test_metal();
+        let st = MaterialState {
+            void_fraction: 0.3,
+            density: 0.7 * 2770.0,
+            temperature: 400.0,
+            void_temperature: 400.0,
+            ..m.reference_state()
+        };
+        // fail it (ξ ≥ ξF) in a small tensile step
+        let s1 = step(&m, &st, Sym2::new(1e5, 0.0, 0.0, 0.0), 0.0, 1e-8);
+        assert!(s1.failed);
+        let t_failed = s1.temperature;
+        // then stretch it to a third of its density (uniaxial tension, ε̇ = 1e5 /s, 11 µs)
+        let mut s = s1;
+        for _ in 0..1100 {
+            s = step(&m, &s, Sym2::new(1e5, 0.0, 0.0, 0.0), 0.0, 1e-8);
+        }
+        assert!(s.density < 0.34 * 0.7 * 2770.0, "{}", s.density);
+        assert!(s.failed);
+        // no tension; the compression left is the Newton root's round-off
+        let k0 = m.eos.rho0 * m.eos.c0 * m.eos.c0;
+        assert!(
+            s.pressure >= 0.0 && s.pressure < 1e-9 * k0,
+            "{}",
+            s.pressure
+        );
+        assert_eq!(s.stress_dev, Sym2::ZERO);
+        // the matrix is at its zero-pressure density at the point's energy
+        let rho_s = s.density / (1.0 - s.void_fraction);
+        let ps = m.eos.evaluate(rho_s, s.energy).unwrap();
+        assert!(
+            ps.pressure.abs() < 1e-9 * k0,
+            "P_s = {} at rho_s = {rho_s}",
+            ps.pressure
+        );
+        assert!((rho_s - 2770.0).abs() < 0.01 * 2770.0, "{rho_s}");
+        // ξ = 1 − ρ/ρs: the gap holds the extra volume
+        assert!(s.void_fraction > 0.75, "{}", s.void_fraction);
+        // no work is done on a gap at zero pressure: the temperature stays put
+        assert!(
+            (s.temperature - t_failed).abs() < 1.0,
+            "{} vs {t_failed}",
+            s.temperature
+        );
     }
 
     /// The void solve's closure: its value is `−P1(ξ)` of `end_state` bit for bit, and its
