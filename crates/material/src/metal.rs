@@ -48,8 +48,10 @@ use crate::tensor::Sym2;
 use crate::viscosity::Viscosity;
 use crate::{growth, hollow_sphere};
 
-/// Newton iterations allowed for a failed point's zero-pressure matrix density.
-const GAP_NEWTON_MAX: usize = 30;
+/// Newton (or bisection) iterations allowed for a failed point's zero-pressure matrix density.
+const GAP_NEWTON_MAX: usize = 60;
+/// Steps allowed to bracket that density (10 % each in expansion: down to 0.9^60 ρs0).
+const GAP_BRACKET_MAX: usize = 60;
 /// The largest void fraction of a failed point opening as a gap (`1 − ξ` stays ≥ 1e-9, so
 /// the matrix density `ρ/(1−ξ)` stays finite).
 const XI_GAP_MAX: f64 = 1.0 - 1e-9;
@@ -232,7 +234,8 @@ impl Metal {
     }
 
     /// Pressure and sound speed at a trial (ρ, E), other variables frozen at `state`:
-    /// `P = (1−ξ) P_s(ρ/(1−ξ), E)` (clamped at 0 for a failed point), `c` of the matrix.
+    /// `P = (1−ξ) P_s(ρ/(1−ξ), E)` (clamped at 0 for a failed point, whose ξ is not frozen
+    /// but the gap's of [`Self::update`] step 4 at (ρ, E)), `c` of the matrix.
     pub fn pressure_sound_speed(
         &self,
         state: &MaterialState,
@@ -249,6 +252,14 @@ impl Metal {
         if density.is_nan() || density <= 0.0 {
             return Err(MaterialError::NonPositiveDensity { density });
         }
+        // a failed point's voids follow the density as `update` moves them (step 4): the
+        // predictor must not see a frozen ξ, under which a gap at its zero-pressure matrix
+        // density would answer any compression with the matrix's full stiffness
+        let xi = if state.failed && self.damage.is_some() {
+            (1.0 - density / self.gap_matrix_density(energy)).clamp(0.0, XI_GAP_MAX)
+        } else {
+            xi
+        };
         let pt = self.eos.evaluate(density / (1.0 - xi), energy)?;
         let mut p = (1.0 - xi) * pt.pressure;
         if state.failed && p < 0.0 {
@@ -825,31 +836,87 @@ impl Metal {
     /// end-of-step half of the pressure work vanishes with P1).
     #[inline]
     /// The matrix density of a failed point: where `P_s(ρs, E) = 0` at energy `e` (kg/m³),
-    /// by Newton's method from ρs0 (`∂P_s/∂ρ > 0`; a few iterations: the root is within the
-    /// thermal expansion ψ ≈ −Γ E/c0² of ρs0). Where there is no such root or Newton does not
-    /// settle (an energy so high that the matrix is in compression at any density the EOS
-    /// accepts), ρs0: the voids then close to, and open to, the reference matrix.
+    /// the root nearest ρs0. `P_s(·, E)` need not be monotone at high energy (with the linear
+    /// Γ(ψ), ∂P/∂ρ|_E < 0 near ρs0 above ≈ 5 MJ/kg), so the root is first bracketed by walking
+    /// away from ρs0 (down by 10 % steps if `P_s(ρs0) > 0`, up towards the EOS's compression
+    /// limit otherwise) and then found by Newton's method kept inside the bracket (bisection
+    /// where a Newton step would leave it). Where no sign change is found, ρs0: the voids then
+    /// close to, and open to, the reference matrix.
     fn gap_matrix_density(&self, e: f64) -> f64 {
         let rho_ref = self.eos.rho0;
-        let mut rho = rho_ref;
-        for _ in 0..GAP_NEWTON_MAX {
-            let Ok(ps) = self.eos.pressure_slopes(rho, e) else {
-                return rho_ref;
+        let p = |rho: f64| self.eos.pressure_slopes(rho, e).ok();
+        let Some(at_ref) = p(rho_ref) else {
+            return rho_ref;
+        };
+        if at_ref.pressure == 0.0 {
+            return rho_ref;
+        }
+        // the bracket [lo, hi] of densities with P(lo) < 0 < P(hi)
+        let (mut lo, mut hi) = (rho_ref, rho_ref);
+        let mut found = false;
+        if at_ref.pressure > 0.0 {
+            for _ in 0..GAP_BRACKET_MAX {
+                let next = 0.9 * lo;
+                match p(next) {
+                    Some(ps) if ps.pressure < 0.0 => {
+                        hi = lo;
+                        lo = next;
+                        found = true;
+                        break;
+                    }
+                    Some(_) => lo = next,
+                    None => break,
+                }
+            }
+        } else {
+            let psi_max = self.eos.psi_limit().min(1.0);
+            let rho_max = if psi_max < 1.0 {
+                rho_ref / (1.0 - psi_max)
+            } else {
+                10.0 * rho_ref
             };
-            if !(ps.dp_drho > 0.0) {
-                return rho_ref;
-            }
-            let step = ps.pressure / ps.dp_drho;
-            let next = rho - step;
-            if !(next > 0.0) || !next.is_finite() {
-                return rho_ref;
-            }
-            rho = next;
-            if step.abs() <= 1e-12 * rho {
-                return rho;
+            for _ in 0..GAP_BRACKET_MAX {
+                let next = hi + 0.5 * (rho_max - hi);
+                match p(next) {
+                    Some(ps) if ps.pressure > 0.0 => {
+                        lo = hi;
+                        hi = next;
+                        found = true;
+                        break;
+                    }
+                    Some(_) => hi = next,
+                    None => break,
+                }
             }
         }
-        rho_ref
+        if !found {
+            return rho_ref;
+        }
+        let mut rho = 0.5 * (lo + hi);
+        for _ in 0..GAP_NEWTON_MAX {
+            let Some(ps) = p(rho) else {
+                return rho_ref;
+            };
+            if ps.pressure == 0.0 {
+                return rho;
+            }
+            if ps.pressure < 0.0 {
+                lo = rho;
+            } else {
+                hi = rho;
+            }
+            let newton = rho - ps.pressure / ps.dp_drho;
+            let next = if newton > lo && newton < hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
+            if (next - rho).abs() <= 1e-13 * rho || hi - lo <= 1e-13 * hi {
+                return next;
+            }
+            rho = next;
+        }
+        rho
     }
 
     fn no_tension(&self, end: EndState, rule: EnergyRule) -> EndState {
@@ -1290,6 +1357,31 @@ mod tests {
             "{} vs {t_failed}",
             s.temperature
         );
+    }
+
+    /// The zero-pressure matrix density of a failed point is a root of the EOS itself, the one
+    /// nearest ρs0, from cold compressed (E < 0) to a hot melt (20 MJ/kg), including the
+    /// energies above ≈ 5 MJ/kg where `∂P/∂ρ|_E < 0` at ρs0 and a plain Newton iteration from
+    /// ρs0 leaves the EOS's domain.
+    #[test]
+    fn gap_matrix_density_is_the_zero_pressure_root_nearest_the_reference() {
+        let m = al1100_test_metal();
+        let k0 = m.eos.rho0 * m.eos.c0 * m.eos.c0;
+        let mut last = f64::INFINITY;
+        for e in [-2e4, 0.0, 1e5, 1e6, 3e6, 5e6, 7e6, 1e7, 2e7] {
+            let rho = m.gap_matrix_density(e);
+            let p = m.eos.evaluate(rho, e).unwrap().pressure;
+            assert!(p.abs() < 1e-9 * k0, "e = {e:e}: P = {p:e} at {rho}");
+            // hotter is lighter, and no sign change between the root and ρs0
+            assert!(rho < last, "e = {e:e}: {rho} after {last}");
+            last = rho;
+            let (a, b) = (rho.min(m.eos.rho0), rho.max(m.eos.rho0));
+            for k in 1..50 {
+                let r = a + (b - a) * k as f64 / 50.0;
+                let pk = m.eos.evaluate(r, e).unwrap().pressure;
+                assert!(pk * m.eos.evaluate(m.eos.rho0, e).unwrap().pressure >= 0.0 || e == 0.0);
+            }
+        }
     }
 
     /// The void solve's closure: its value is `−P1(ξ)` of `end_state` bit for bit, and its
