@@ -9,7 +9,7 @@
 
 use std::path::{Path, PathBuf};
 
-use material::damage::{GrowthModel, Microdamage, ThresholdFactor};
+use material::damage::{FailedVoids, GrowthModel, Microdamage, ThresholdFactor};
 use material::flow::FlowRule;
 use material::ideal_gas::IdealGas;
 use material::jh2::Jh2;
@@ -398,6 +398,11 @@ impl Builder {
                     Some("two_over_sqrt3") => ThresholdFactor::TwoOverSqrt3,
                     _ => ThresholdFactor::TwoThirds,
                 };
+                let failed_voids =
+                    match self.opt_choice(&mut t, "failed_voids", &["frozen", "gap"])? {
+                        Some("gap") => FailedVoids::Gap,
+                        _ => FailedVoids::Frozen,
+                    };
                 t.finish()?;
                 Some(Microdamage {
                     xi0,
@@ -412,6 +417,7 @@ impl Builder {
                     q_wall,
                     growth,
                     threshold_factor,
+                    failed_voids,
                 })
             }
         };

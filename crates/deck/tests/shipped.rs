@@ -271,3 +271,30 @@ fn bench_al1100_fixture_equals_the_shipped_file() {
     // eos 5, moduli 7, melt 3, strength 7, viscosity 3, cv, omega, t0, damage 10
     assert!(numbers >= 38, "only {numbers} numbers compared");
 }
+
+#[test]
+fn failed_voids_option_is_frozen_by_default_gap_on_request_and_checked() {
+    use material::damage::FailedVoids;
+    let path = root().join("data/materials/al1100.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let failed_voids = |text: &str| {
+        let m = deck::parse_material(text, Path::new("al1100.toml")).unwrap();
+        let Material::Metal(a) = m.material else {
+            panic!()
+        };
+        a.damage.unwrap().failed_voids
+    };
+    assert_eq!(failed_voids(&text), FailedVoids::Frozen);
+    let anchor = "threshold_factor = \"two_thirds\"";
+    assert!(text.contains(anchor));
+    let gap = text.replace(anchor, &format!("{anchor}\nfailed_voids = \"gap\""));
+    assert_eq!(failed_voids(&gap), FailedVoids::Gap);
+    let bad = text.replace(anchor, &format!("{anchor}\nfailed_voids = \"open\""));
+    let e = deck::parse_material(&bad, Path::new("al1100.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("damage.failed_voids") && e.contains("gap") && e.contains("al1100.toml:"),
+        "{e}"
+    );
+}

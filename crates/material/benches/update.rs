@@ -194,6 +194,7 @@ fn al1100(flow: FlowRule, growth: GrowthModel, temperature: TemperatureModel) ->
             q_wall: 0.1,
             growth,
             threshold_factor: ThresholdFactor::TwoThirds,
+            failed_voids: material::damage::FailedVoids::Frozen,
         }),
     }
 }

@@ -42,6 +42,7 @@ fn main() {
         q_wall: 0.1,
         growth: GrowthModel::Viscous,
         threshold_factor: ThresholdFactor::TwoThirds,
+        failed_voids: material::damage::FailedVoids::Frozen,
     };
     let m = MatrixProps {
         c1: 150e6,

@@ -34,6 +34,21 @@ pub enum ThresholdFactor {
     TwoOverSqrt3,
 }
 
+/// What the voids of a failed point do (the seed fails the zone [4.37] and says no more;
+/// a project choice, `docs/metal.md` step 7).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum FailedVoids {
+    /// Frozen under expansion (the matrix stretches at zero aggregate pressure, its
+    /// temperature following the stretched matrix's isentrope, down to the 1 K floor);
+    /// closed freely under compression down to the reference matrix density (default).
+    #[default]
+    Frozen,
+    /// A gap: ξ takes the fraction that puts the matrix at its zero-pressure density at the
+    /// step's energy, opening under expansion and closing under compression; also in the
+    /// trial pressure of the hydrocode's predictor.
+    Gap,
+}
+
 /// Microdamage parameters (Table 6.2 of the seed for Al 1100).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Microdamage {
@@ -61,6 +76,8 @@ pub struct Microdamage {
     pub growth: GrowthModel,
     /// Threshold factor option.
     pub threshold_factor: ThresholdFactor,
+    /// What a failed point's voids do.
+    pub failed_voids: FailedVoids,
 }
 
 /// Largest void fraction the integrator evolves to (–). The hollow sphere degenerates as
@@ -462,6 +479,7 @@ pub(crate) mod fixtures {
             q_wall: 0.1, // not in Table 6.2: project choice "near the wall" [4.51]
             growth: GrowthModel::Viscous,
             threshold_factor: ThresholdFactor::TwoThirds,
+            failed_voids: FailedVoids::Frozen,
         }
     }
 

@@ -24,14 +24,16 @@
 //! 6. **Temperature** (`temperature.rs`) with the chosen option.
 //! 7. **Failure** [4.37]: `ξ ≥ ξF` or `T ≥ Tm(ψ)` (where `Y = 0`) — permanent: zero deviator,
 //!    zero shear modulus and no tension (`P ≥ 0`) from then on. A failed point's voids are no
-//!    longer advanced by the growth law; they close freely under compression (ξ decreases
-//!    until the matrix carries pressure, no compaction resistance) and open freely under
-//!    expansion: ξ is the fraction that puts the matrix at its zero-pressure density at the
-//!    step's energy (a torn zone is a gap, not a stretched matrix; ξ → 1 as it opens).
+//!    longer advanced by the growth law; with [`FailedVoids::Frozen`] (default) they close
+//!    freely under compression (ξ decreases until the matrix is back at its reference density,
+//!    no compaction resistance) and are otherwise frozen; with [`FailedVoids::Gap`] ξ is the
+//!    fraction that puts the matrix at its zero-pressure density at the step's energy (a torn
+//!    zone is a gap, not a stretched matrix; ξ → 1 as it opens), in `update` and in
+//!    `pressure_sound_speed`.
 
 use core::cell::Cell;
 
-use crate::damage::{MatrixProps, Microdamage, VoidDrive, VoidState};
+use crate::damage::{FailedVoids, MatrixProps, Microdamage, VoidDrive, VoidState};
 use crate::fastmath;
 use crate::flow::{FlowInput, FlowRule};
 use crate::johnson_cook::JohnsonCook;
@@ -234,8 +236,9 @@ impl Metal {
     }
 
     /// Pressure and sound speed at a trial (ρ, E), other variables frozen at `state`:
-    /// `P = (1−ξ) P_s(ρ/(1−ξ), E)` (clamped at 0 for a failed point, whose ξ is not frozen
-    /// but the gap's of [`Self::update`] step 4 at (ρ, E)), `c` of the matrix.
+    /// `P = (1−ξ) P_s(ρ/(1−ξ), E)` (clamped at 0 for a failed point; with
+    /// [`FailedVoids::Gap`] a failed point's ξ is not frozen but the gap's of
+    /// [`Self::update`] step 4 at (ρ, E)), `c` of the matrix.
     pub fn pressure_sound_speed(
         &self,
         state: &MaterialState,
@@ -255,7 +258,10 @@ impl Metal {
         // a failed point's voids follow the density as `update` moves them (step 4): the
         // predictor must not see a frozen ξ, under which a gap at its zero-pressure matrix
         // density would answer any compression with the matrix's full stiffness
-        let xi = if state.failed && self.damage.is_some() {
+        let gap = self
+            .damage
+            .is_some_and(|d| d.failed_voids == FailedVoids::Gap);
+        let xi = if state.failed && gap {
             (1.0 - density / self.gap_matrix_density(energy)).clamp(0.0, XI_GAP_MAX)
         } else {
             xi
@@ -616,19 +622,27 @@ impl Metal {
                         })?
                 }
             }
-            (Some(_), true) => {
-                // failed: no tension and no compaction resistance. The voids take the
-                // fraction at which the matrix sits at its zero-pressure density at the
-                // step's energy: they close freely under compression (down to 0, after
-                // which the matrix carries pressure again) and open freely under expansion
-                // (a torn zone is a gap, not a stretched matrix, so its temperature does not
-                // fall along the isentrope of an ever-expanding matrix to the 1 K floor).
+            (Some(d), true) if d.failed_voids == FailedVoids::Gap => {
+                // failed, `FailedVoids::Gap`: no tension and no compaction resistance. The
+                // voids take the fraction at which the matrix sits at its zero-pressure
+                // density at the step's energy: they close freely under compression (down to
+                // 0, after which the matrix carries pressure again) and open freely under
+                // expansion (a torn zone is a gap, not a stretched matrix, so its temperature
+                // does not fall along the isentrope of an ever-expanding matrix).
                 let e_zero = match rule {
                     EnergyRule::Given(e1) => e1,
                     EnergyRule::Trapezoid { e_explicit, .. } => e_explicit,
                 };
                 let rho_gap = self.gap_matrix_density(e_zero);
                 let xi = (1.0 - rho1 / rho_gap).clamp(0.0, XI_GAP_MAX);
+                xi_rate = (xi - xi_n) / dt;
+                xi
+            }
+            (Some(_), true) => {
+                // failed, `FailedVoids::Frozen`: voids close freely in compression (matrix
+                // not compressed past ρs0) and are otherwise frozen
+                let closed = (1.0 - rho1 / rho_s_ref).max(0.0);
+                let xi = xi_n.min(closed);
                 xi_rate = (xi - xi_n) / dt;
                 xi
             }
@@ -1066,6 +1080,7 @@ pub(crate) fn al1100_test_metal() -> Metal {
             q_wall: 0.1,
             growth: GrowthModel::Viscous,
             threshold_factor: ThresholdFactor::TwoThirds,
+            failed_voids: crate::damage::FailedVoids::Frozen,
         }),
     }
 }
@@ -1313,7 +1328,14 @@ mod tests {
     /// stays where it was instead of following an expanding matrix's isentrope to the floor.
     #[test]
     fn a_failed_point_in_expansion_opens_as_a_gap_at_zero_pressure() {
-        let m = al1100_test_metal();
+        let frozen = al1100_test_metal();
+        let m = Metal {
+            damage: frozen.damage.map(|d| Microdamage {
+                failed_voids: FailedVoids::Gap,
+                ..d
+            }),
+            ..frozen
+        };
         let st = MaterialState {
             void_fraction: 0.3,
             density: 0.7 * 2770.0,
@@ -1356,6 +1378,31 @@ mod tests {
             (s.temperature - t_failed).abs() < 1.0,
             "{} vs {t_failed}",
             s.temperature
+        );
+        // the predictor's trial pressure sees the same gap: none for a small compression
+        let (p_trial, _) = m
+            .pressure_sound_speed(&s, 1.05 * s.density, s.energy)
+            .unwrap();
+        assert!(p_trial.abs() < 1e-9 * k0, "{p_trial}");
+        // pushed back together, the gap closes and the matrix carries pressure again
+        for _ in 0..1800 {
+            s = step(&m, &s, Sym2::new(-1e5, 0.0, 0.0, 0.0), 0.0, 1e-8);
+        }
+        assert_eq!(s.void_fraction, 0.0);
+        assert!(s.pressure > 1e8, "{}", s.pressure);
+        // `FailedVoids::Frozen` (the default) along the same stretch: ξ stays, the matrix
+        // stretches and cools along its isentrope (the behaviour the option exists to avoid)
+        let mut f = step(&frozen, &st, Sym2::new(1e5, 0.0, 0.0, 0.0), 0.0, 1e-8);
+        assert!(f.failed);
+        for _ in 0..1100 {
+            f = step(&frozen, &f, Sym2::new(1e5, 0.0, 0.0, 0.0), 0.0, 1e-8);
+        }
+        assert_eq!(f.pressure, 0.0);
+        assert!(f.void_fraction < 0.31, "{}", f.void_fraction);
+        assert!(
+            f.temperature < 0.5 * t_failed,
+            "{} vs {t_failed}",
+            f.temperature
         );
     }
 
