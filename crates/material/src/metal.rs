@@ -24,13 +24,16 @@
 //! 6. **Temperature** (`temperature.rs`) with the chosen option.
 //! 7. **Failure** [4.37]: `ξ ≥ ξF` or `T ≥ Tm(ψ)` (where `Y = 0`) — permanent: zero deviator,
 //!    zero shear modulus and no tension (`P ≥ 0`) from then on. A failed point's voids are no
-//!    longer advanced by the growth law; they close freely under compression (ξ decreases
-//!    until the matrix is back at its reference density, no compaction resistance) and are
-//!    otherwise frozen.
+//!    longer advanced by the growth law; with [`FailedVoids::Frozen`] (default) they close
+//!    freely under compression (ξ decreases until the matrix is back at its reference density,
+//!    no compaction resistance) and are otherwise frozen; with [`FailedVoids::Gap`] ξ is the
+//!    fraction that puts the matrix at its zero-pressure density at the step's energy (a torn
+//!    zone is a gap, not a stretched matrix; ξ → 1 as it opens), in `update` and in
+//!    `pressure_sound_speed`.
 
 use core::cell::Cell;
 
-use crate::damage::{MatrixProps, Microdamage, VoidDrive, VoidState};
+use crate::damage::{FailedVoids, MatrixProps, Microdamage, VoidDrive, VoidState};
 use crate::fastmath;
 use crate::flow::{FlowInput, FlowRule};
 use crate::johnson_cook::JohnsonCook;
@@ -46,6 +49,14 @@ use crate::temperature::{
 use crate::tensor::Sym2;
 use crate::viscosity::Viscosity;
 use crate::{growth, hollow_sphere};
+
+/// Newton (or bisection) iterations allowed for a failed point's zero-pressure matrix density.
+const GAP_NEWTON_MAX: usize = 60;
+/// Steps allowed to bracket that density (10 % each in expansion: down to 0.9^60 ρs0).
+const GAP_BRACKET_MAX: usize = 60;
+/// The largest void fraction of a failed point opening as a gap (`1 − ξ` stays ≥ 1e-9, so
+/// the matrix density `ρ/(1−ξ)` stays finite).
+const XI_GAP_MAX: f64 = 1.0 - 1e-9;
 
 /// A ductile metal.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -225,7 +236,9 @@ impl Metal {
     }
 
     /// Pressure and sound speed at a trial (ρ, E), other variables frozen at `state`:
-    /// `P = (1−ξ) P_s(ρ/(1−ξ), E)` (clamped at 0 for a failed point), `c` of the matrix.
+    /// `P = (1−ξ) P_s(ρ/(1−ξ), E)` (clamped at 0 for a failed point; with
+    /// [`FailedVoids::Gap`] a failed point's ξ is not frozen but the gap's of
+    /// [`Self::update`] step 4 at (ρ, E)), `c` of the matrix.
     pub fn pressure_sound_speed(
         &self,
         state: &MaterialState,
@@ -242,6 +255,17 @@ impl Metal {
         if density.is_nan() || density <= 0.0 {
             return Err(MaterialError::NonPositiveDensity { density });
         }
+        // a failed point's voids follow the density as `update` moves them (step 4): the
+        // predictor must not see a frozen ξ, under which a gap at its zero-pressure matrix
+        // density would answer any compression with the matrix's full stiffness
+        let gap = self
+            .damage
+            .is_some_and(|d| d.failed_voids == FailedVoids::Gap);
+        let xi = if state.failed && gap {
+            (1.0 - density / self.gap_matrix_density(energy)).clamp(0.0, XI_GAP_MAX)
+        } else {
+            xi
+        };
         let pt = self.eos.evaluate(density / (1.0 - xi), energy)?;
         let mut p = (1.0 - xi) * pt.pressure;
         if state.failed && p < 0.0 {
@@ -598,8 +622,25 @@ impl Metal {
                         })?
                 }
             }
+            (Some(d), true) if d.failed_voids == FailedVoids::Gap => {
+                // failed, `FailedVoids::Gap`: no tension and no compaction resistance. The
+                // voids take the fraction at which the matrix sits at its zero-pressure
+                // density at the step's energy: they close freely under compression (down to
+                // 0, after which the matrix carries pressure again) and open freely under
+                // expansion (a torn zone is a gap, not a stretched matrix, so its temperature
+                // does not fall along the isentrope of an ever-expanding matrix).
+                let e_zero = match rule {
+                    EnergyRule::Given(e1) => e1,
+                    EnergyRule::Trapezoid { e_explicit, .. } => e_explicit,
+                };
+                let rho_gap = self.gap_matrix_density(e_zero);
+                let xi = (1.0 - rho1 / rho_gap).clamp(0.0, XI_GAP_MAX);
+                xi_rate = (xi - xi_n) / dt;
+                xi
+            }
             (Some(_), true) => {
-                // failed: voids close freely in compression (matrix not compressed past ρs0)
+                // failed, `FailedVoids::Frozen`: voids close freely in compression (matrix
+                // not compressed past ρs0) and are otherwise frozen
                 let closed = (1.0 - rho1 / rho_s_ref).max(0.0);
                 let xi = xi_n.min(closed);
                 xi_rate = (xi - xi_n) / dt;
@@ -808,6 +849,90 @@ impl Metal {
     /// A failed point carries no tension: P1 = 0, and with the trapezoidal rule E1 = E* (the
     /// end-of-step half of the pressure work vanishes with P1).
     #[inline]
+    /// The matrix density of a failed point: where `P_s(ρs, E) = 0` at energy `e` (kg/m³),
+    /// the root nearest ρs0. `P_s(·, E)` need not be monotone at high energy (with the linear
+    /// Γ(ψ), ∂P/∂ρ|_E < 0 near ρs0 above ≈ 5 MJ/kg), so the root is first bracketed by walking
+    /// away from ρs0 (down by 10 % steps if `P_s(ρs0) > 0`, up towards the EOS's compression
+    /// limit otherwise) and then found by Newton's method kept inside the bracket (bisection
+    /// where a Newton step would leave it). Where no sign change is found, ρs0: the voids then
+    /// close to, and open to, the reference matrix.
+    fn gap_matrix_density(&self, e: f64) -> f64 {
+        let rho_ref = self.eos.rho0;
+        let p = |rho: f64| self.eos.pressure_slopes(rho, e).ok();
+        let Some(at_ref) = p(rho_ref) else {
+            return rho_ref;
+        };
+        if at_ref.pressure == 0.0 {
+            return rho_ref;
+        }
+        // the bracket [lo, hi] of densities with P(lo) < 0 < P(hi)
+        let (mut lo, mut hi) = (rho_ref, rho_ref);
+        let mut found = false;
+        if at_ref.pressure > 0.0 {
+            for _ in 0..GAP_BRACKET_MAX {
+                let next = 0.9 * lo;
+                match p(next) {
+                    Some(ps) if ps.pressure < 0.0 => {
+                        hi = lo;
+                        lo = next;
+                        found = true;
+                        break;
+                    }
+                    Some(_) => lo = next,
+                    None => break,
+                }
+            }
+        } else {
+            let psi_max = self.eos.psi_limit().min(1.0);
+            let rho_max = if psi_max < 1.0 {
+                rho_ref / (1.0 - psi_max)
+            } else {
+                10.0 * rho_ref
+            };
+            for _ in 0..GAP_BRACKET_MAX {
+                let next = hi + 0.5 * (rho_max - hi);
+                match p(next) {
+                    Some(ps) if ps.pressure > 0.0 => {
+                        lo = hi;
+                        hi = next;
+                        found = true;
+                        break;
+                    }
+                    Some(_) => hi = next,
+                    None => break,
+                }
+            }
+        }
+        if !found {
+            return rho_ref;
+        }
+        let mut rho = 0.5 * (lo + hi);
+        for _ in 0..GAP_NEWTON_MAX {
+            let Some(ps) = p(rho) else {
+                return rho_ref;
+            };
+            if ps.pressure == 0.0 {
+                return rho;
+            }
+            if ps.pressure < 0.0 {
+                lo = rho;
+            } else {
+                hi = rho;
+            }
+            let newton = rho - ps.pressure / ps.dp_drho;
+            let next = if newton > lo && newton < hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
+            if (next - rho).abs() <= 1e-13 * rho || hi - lo <= 1e-13 * hi {
+                return next;
+            }
+            rho = next;
+        }
+        rho
+    }
+
     fn no_tension(&self, end: EndState, rule: EnergyRule) -> EndState {
         let energy = match rule {
             EnergyRule::Given(e1) => e1,
@@ -955,6 +1080,7 @@ pub(crate) fn al1100_test_metal() -> Metal {
             q_wall: 0.1,
             growth: GrowthModel::Viscous,
             threshold_factor: ThresholdFactor::TwoThirds,
+            failed_voids: crate::damage::FailedVoids::Frozen,
         }),
     }
 }
@@ -1194,6 +1320,115 @@ mod tests {
         assert_eq!(s.void_fraction, 0.0);
         assert!(s.pressure > 1e8, "{}", s.pressure);
         assert_eq!(s.stress_dev, Sym2::ZERO);
+    }
+
+    /// A failed point pulled apart opens as a gap: its voids take the extra volume, the
+    /// matrix stays at its zero-pressure density at the current energy (`P_s(ρs, E) = 0`,
+    /// checked on the EOS itself), so the aggregate carries no tension and the temperature
+    /// stays where it was instead of following an expanding matrix's isentrope to the floor.
+    #[test]
+    fn a_failed_point_in_expansion_opens_as_a_gap_at_zero_pressure() {
+        let frozen = al1100_test_metal();
+        let m = Metal {
+            damage: frozen.damage.map(|d| Microdamage {
+                failed_voids: FailedVoids::Gap,
+                ..d
+            }),
+            ..frozen
+        };
+        let st = MaterialState {
+            void_fraction: 0.3,
+            density: 0.7 * 2770.0,
+            temperature: 400.0,
+            void_temperature: 400.0,
+            ..m.reference_state()
+        };
+        // fail it (ξ ≥ ξF) in a small tensile step
+        let s1 = step(&m, &st, Sym2::new(1e5, 0.0, 0.0, 0.0), 0.0, 1e-8);
+        assert!(s1.failed);
+        let t_failed = s1.temperature;
+        // then stretch it to a third of its density (uniaxial tension, ε̇ = 1e5 /s, 11 µs)
+        let mut s = s1;
+        for _ in 0..1100 {
+            s = step(&m, &s, Sym2::new(1e5, 0.0, 0.0, 0.0), 0.0, 1e-8);
+        }
+        assert!(s.density < 0.34 * 0.7 * 2770.0, "{}", s.density);
+        assert!(s.failed);
+        // no tension; the compression left is the Newton root's round-off
+        let k0 = m.eos.rho0 * m.eos.c0 * m.eos.c0;
+        assert!(
+            s.pressure >= 0.0 && s.pressure < 1e-9 * k0,
+            "{}",
+            s.pressure
+        );
+        assert_eq!(s.stress_dev, Sym2::ZERO);
+        // the matrix is at its zero-pressure density at the point's energy
+        let rho_s = s.density / (1.0 - s.void_fraction);
+        let ps = m.eos.evaluate(rho_s, s.energy).unwrap();
+        assert!(
+            ps.pressure.abs() < 1e-9 * k0,
+            "P_s = {} at rho_s = {rho_s}",
+            ps.pressure
+        );
+        assert!((rho_s - 2770.0).abs() < 0.01 * 2770.0, "{rho_s}");
+        // ξ = 1 − ρ/ρs: the gap holds the extra volume
+        assert!(s.void_fraction > 0.75, "{}", s.void_fraction);
+        // no work is done on a gap at zero pressure: the temperature stays put
+        assert!(
+            (s.temperature - t_failed).abs() < 1.0,
+            "{} vs {t_failed}",
+            s.temperature
+        );
+        // the predictor's trial pressure sees the same gap: none for a small compression
+        let (p_trial, _) = m
+            .pressure_sound_speed(&s, 1.05 * s.density, s.energy)
+            .unwrap();
+        assert!(p_trial.abs() < 1e-9 * k0, "{p_trial}");
+        // pushed back together, the gap closes and the matrix carries pressure again
+        for _ in 0..1800 {
+            s = step(&m, &s, Sym2::new(-1e5, 0.0, 0.0, 0.0), 0.0, 1e-8);
+        }
+        assert_eq!(s.void_fraction, 0.0);
+        assert!(s.pressure > 1e8, "{}", s.pressure);
+        // `FailedVoids::Frozen` (the default) along the same stretch: ξ stays, the matrix
+        // stretches and cools along its isentrope (the behaviour the option exists to avoid)
+        let mut f = step(&frozen, &st, Sym2::new(1e5, 0.0, 0.0, 0.0), 0.0, 1e-8);
+        assert!(f.failed);
+        for _ in 0..1100 {
+            f = step(&frozen, &f, Sym2::new(1e5, 0.0, 0.0, 0.0), 0.0, 1e-8);
+        }
+        assert_eq!(f.pressure, 0.0);
+        assert!(f.void_fraction < 0.31, "{}", f.void_fraction);
+        assert!(
+            f.temperature < 0.5 * t_failed,
+            "{} vs {t_failed}",
+            f.temperature
+        );
+    }
+
+    /// The zero-pressure matrix density of a failed point is a root of the EOS itself, the one
+    /// nearest ρs0, from cold compressed (E < 0) to a hot melt (20 MJ/kg), including the
+    /// energies above ≈ 5 MJ/kg where `∂P/∂ρ|_E < 0` at ρs0 and a plain Newton iteration from
+    /// ρs0 leaves the EOS's domain.
+    #[test]
+    fn gap_matrix_density_is_the_zero_pressure_root_nearest_the_reference() {
+        let m = al1100_test_metal();
+        let k0 = m.eos.rho0 * m.eos.c0 * m.eos.c0;
+        let mut last = f64::INFINITY;
+        for e in [-2e4, 0.0, 1e5, 1e6, 3e6, 5e6, 7e6, 1e7, 2e7] {
+            let rho = m.gap_matrix_density(e);
+            let p = m.eos.evaluate(rho, e).unwrap().pressure;
+            assert!(p.abs() < 1e-9 * k0, "e = {e:e}: P = {p:e} at {rho}");
+            // hotter is lighter, and no sign change between the root and ρs0
+            assert!(rho < last, "e = {e:e}: {rho} after {last}");
+            last = rho;
+            let (a, b) = (rho.min(m.eos.rho0), rho.max(m.eos.rho0));
+            for k in 1..50 {
+                let r = a + (b - a) * k as f64 / 50.0;
+                let pk = m.eos.evaluate(r, e).unwrap().pressure;
+                assert!(pk * m.eos.evaluate(m.eos.rho0, e).unwrap().pressure >= 0.0 || e == 0.0);
+            }
+        }
     }
 
     /// The void solve's closure: its value is `−P1(ξ)` of `end_state` bit for bit, and its
