@@ -33,6 +33,7 @@ impl IdealGas {
     }
 
     /// The state at density `rho` and specific energy `e`.
+    #[inline]
     pub fn state(&self, rho: f64, e: f64) -> MaterialState {
         let (p, c) = self.pressure_sound_speed(rho, e);
         MaterialState {
@@ -48,7 +49,9 @@ impl IdealGas {
     }
 
     /// One step. With [`Work::Integrate`], `E1 = E0 − (½(P0 + P1) + q) Δv`, solved exactly
-    /// since `P1 = (γ−1) ρ1 E1` is linear in `E1`.
+    /// since `P1 = (γ−1) ρ1 E1` is linear in `E1`. Inlined (through [`crate::Material::update`])
+    /// into the hydro corrector: a few dozen instructions, less than the call.
+    #[inline(always)]
     pub fn update(
         &self,
         st: &MaterialState,

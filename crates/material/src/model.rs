@@ -15,7 +15,12 @@ pub enum Material {
 
 impl Material {
     /// Advance one material point by one increment (the single update API).
-    #[inline]
+    ///
+    /// The dispatch is inlined into the caller, and with it the few dozen instructions of
+    /// the ideal gas (so a gas zone makes no call and its new state is written field by
+    /// field); the metal and JH-2 updates stay out-of-line calls ([`update_metal`],
+    /// [`update_jh2`]), so the callers' code does not grow with them.
+    #[inline(always)]
     pub fn update(
         &self,
         state: &MaterialState,
@@ -23,8 +28,8 @@ impl Material {
     ) -> Result<MaterialState, MaterialError> {
         match self {
             Material::IdealGas(g) => g.update(state, inc),
-            Material::Metal(m) => m.update(state, inc),
-            Material::Jh2(j) => j.update(state, inc),
+            Material::Metal(m) => update_metal(m, state, inc),
+            Material::Jh2(j) => update_jh2(j, state, inc),
         }
     }
 
@@ -63,4 +68,24 @@ impl Material {
             Material::Jh2(j) => j.rho0,
         }
     }
+}
+
+/// [`Metal::update`], one out-of-line function for every caller of [`Material::update`].
+#[inline(never)]
+fn update_metal(
+    m: &Metal,
+    state: &MaterialState,
+    inc: &Increment,
+) -> Result<MaterialState, MaterialError> {
+    m.update(state, inc)
+}
+
+/// [`Jh2::update`], one out-of-line function for every caller of [`Material::update`].
+#[inline(never)]
+fn update_jh2(
+    j: &Jh2,
+    state: &MaterialState,
+    inc: &Increment,
+) -> Result<MaterialState, MaterialError> {
+    j.update(state, inc)
 }
