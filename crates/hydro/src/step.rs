@@ -360,12 +360,17 @@ fn correct_zone<const RZ: bool>(
         ubar[k] = (c.u[p] + c.u1[p]) * 0.5;
     }
     let g1 = compute_zone_geometry(&x1, RZ);
-    let ms = g1.min_side_area();
-    if !(ms > 0.0) {
-        return Err(ZoneFault::Inverted {
-            stage: "end-of-step",
-            area: ms,
-        });
+    // All four sides positive is the common case and implies min > 0; otherwise the
+    // NaN-ignoring minimum decides, as before.
+    let sa = &g1.side_area;
+    if !(sa[0] > 0.0 && sa[1] > 0.0 && sa[2] > 0.0 && sa[3] > 0.0) {
+        let ms = g1.min_side_area();
+        if !(ms > 0.0) {
+            return Err(ZoneFault::Inverted {
+                stage: "end-of-step",
+                area: ms,
+            });
+        }
     }
     let pz = &c.pred[z];
     let force = &c.force[z];
@@ -449,6 +454,19 @@ fn correct_range<const RZ: bool>(
     start: usize,
     out: ZoneSlices,
 ) -> (DtCandidate, Option<(usize, ZoneFault)>) {
+    // The point arrays cut to one length and the zone arrays to another, so that one bounds
+    // check per index covers all the arrays of its kind.
+    let (np, nz) = (c.u.len(), c.quads.len());
+    let c = &CorrectCtx {
+        xh: &c.xh[..np],
+        x1: &c.x1[..np],
+        u1: &c.u1[..np],
+        zbody: &c.zbody[..nz],
+        pred: &c.pred[..nz],
+        force: &c.force[..nz],
+        zmass: &c.zmass[..nz],
+        ..*c
+    };
     let (mut best, mut fault) = (DtCandidate::NONE, None);
     let it = out
         .volume
