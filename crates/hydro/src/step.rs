@@ -283,6 +283,44 @@ fn advance_point(c: &PointCtx, p: usize) -> Result<PointUpdate, PointFault> {
     if !c.rz {
         m = c.fixed_mass[p];
     }
+    advance_summed(c, p, f, m)
+}
+
+/// The serial form of phase 4's sums: `force[p] = ext[p] + Σ F_c`, `mass[p] = Σ m_c` (r–z)
+/// over the corners of each point, accumulated by walking the zones in index order and
+/// adding each corner to its point. `mesh.point_corners` lists a point's corners in
+/// ascending corner index `4z + k`, the order in which this walk reaches them, so each sum
+/// adds the same terms in the same order as [`advance_point`]'s gather: the same bits,
+/// without a corner-list lookup per corner.
+fn scatter_corners(
+    quads: &[[u32; 4]],
+    pred: &[Predicted],
+    corner_force: &[[Vec2; 4]],
+    ext: &[Vec2],
+    rz: bool,
+    force: &mut [Vec2],
+    mass: &mut [f64],
+) {
+    let np = force.len();
+    let (mass, ext) = (&mut mass[..np], &ext[..np]);
+    force.copy_from_slice(ext);
+    mass.fill(0.0);
+    for ((q, f), pr) in quads.iter().zip(corner_force).zip(pred) {
+        for k in 0..4 {
+            let p = q[k] as usize;
+            force[p] += f[k];
+            if rz {
+                mass[p] += pr.mass[k];
+            }
+        }
+    }
+}
+
+/// Phase 4 for point `p` from its summed force `f` (boundary loads included) and mass `m`
+/// (the sum of its corner masses in r–z, its fixed mass in planar): constraint, velocity
+/// and position.
+#[inline(always)]
+fn advance_summed(c: &PointCtx, p: usize, f: Vec2, m: f64) -> Result<PointUpdate, PointFault> {
     if !(m > 0.0) {
         return Err(PointFault::NonPositiveMass { mass: m });
     }
@@ -734,17 +772,39 @@ impl Simulation {
                 }
             };
         let fault = if serial {
+            // The sums by one walk over the zones (same order, same bits; scatter_corners),
+            // into `points.force` and `points.mass`, then each point advanced from them.
+            scatter_corners(
+                &mesh.zones.points,
+                predicted,
+                corner_force,
+                ext_force,
+                rz,
+                &mut points.force,
+                &mut points.mass,
+            );
             let mut fault = None;
-            let it = x_new
-                .iter_mut()
-                .zip(u_new.iter_mut())
-                .zip(points.mass.iter_mut())
-                .zip(points.force.iter_mut())
-                .map(|(((a, b), c), d)| (a, b, c, d))
-                .enumerate();
-            for pt in it {
-                if let Some(e) = advance(pt) {
-                    fault.get_or_insert(e);
+            let np = x_new.len();
+            let (un, mass, force) = (
+                &mut u_new[..np],
+                &mut points.mass[..np],
+                &mut points.force[..np],
+            );
+            let (x0, u0, active) = (&pctx.x[..np], &pctx.u[..np], &erosion.point_active[..np]);
+            for p in 0..np {
+                // [erosion] A dropped point (no live zone, mass discarded) stays put.
+                if !active[p] {
+                    (x_new[p], un[p], mass[p], force[p]) = (x0[p], u0[p], 0.0, Vec2::ZERO);
+                    continue;
+                }
+                let m = if rz { mass[p] } else { pctx.fixed_mass[p] };
+                match advance_summed(&pctx, p, force[p], m) {
+                    Ok(r) => {
+                        (x_new[p], un[p], mass[p]) = (r.x, r.u, r.mass);
+                    }
+                    Err(f) => {
+                        fault.get_or_insert((p, f));
+                    }
                 }
             }
             fault
