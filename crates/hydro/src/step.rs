@@ -292,19 +292,26 @@ fn advance_point(c: &PointCtx, p: usize) -> Result<PointUpdate, PointFault> {
 /// ascending corner index `4z + k`, the order in which this walk reaches them, so each sum
 /// adds the same terms in the same order as [`advance_point`]'s gather: the same bits,
 /// without a corner-list lookup per corner.
+///
+/// `force` and `mass` arrive cleared to +0 (by the half-step pass of [`Simulation::step`]);
+/// `ext` is +0 except at `loaded` (phase 3 writes only there), so the sums start from
+/// `ext[p]` as the gather's do once the loaded points' loads are copied in.
+#[allow(clippy::too_many_arguments)]
 fn scatter_corners(
     quads: &[[u32; 4]],
     pred: &[Predicted],
     corner_force: &[[Vec2; 4]],
     ext: &[Vec2],
+    loaded: &[u32],
     rz: bool,
     force: &mut [Vec2],
     mass: &mut [f64],
 ) {
     let np = force.len();
-    let (mass, ext) = (&mut mass[..np], &ext[..np]);
-    force.copy_from_slice(ext);
-    mass.fill(0.0);
+    let mass = &mut mass[..np];
+    for &p in loaded {
+        force[p as usize] = ext[p as usize];
+    }
     for ((q, f), pr) in quads.iter().zip(corner_force).zip(pred) {
         for k in 0..4 {
             let p = q[k] as usize;
@@ -658,10 +665,18 @@ impl Simulation {
         // 4 more in the corrector.
         let half = |(xh, (x, u)): (&mut Vec2, (&Vec2, &Vec2))| *xh = *x + *u * hdt;
         if serial {
-            x_half
-                .iter_mut()
-                .zip(points.x.iter().zip(points.u.iter()))
-                .for_each(half);
+            // The same pass clears `points.force` and `points.mass` for phase 4's serial sums
+            // (scatter_corners). The zero goes through `black_box` so that the stores stay in
+            // this loop instead of becoming two more passes (`memset`) over the points.
+            let zero = std::hint::black_box(Vec2::ZERO);
+            let np = x_half.len();
+            let (x0, u0) = (&points.x[..np], &points.u[..np]);
+            let (pf, pm) = (&mut points.force[..np], &mut points.mass[..np]);
+            for p in 0..np {
+                x_half[p] = x0[p] + u0[p] * hdt;
+                pf[p] = zero;
+                pm[p] = zero.x;
+            }
         } else {
             x_half
                 .par_iter_mut()
@@ -779,6 +794,7 @@ impl Simulation {
                 predicted,
                 corner_force,
                 ext_force,
+                &bc.loaded_points,
                 rz,
                 &mut points.force,
                 &mut points.mass,
