@@ -283,7 +283,7 @@ fn advance_point(c: &PointCtx, p: usize) -> Result<PointUpdate, PointFault> {
     if !c.rz {
         m = c.fixed_mass[p];
     }
-    advance_summed(c, p, f, m)
+    advance_summed(c, f, m, c.bc.constraint_of[p], c.x[p], c.u[p])
 }
 
 /// The serial form of phase 4's sums: `force[p] = ext[p] + Σ F_c`, `mass[p] = Σ m_c` (r–z)
@@ -323,32 +323,39 @@ fn scatter_corners(
     }
 }
 
-/// Phase 4 for point `p` from its summed force `f` (boundary loads included) and mass `m`
-/// (the sum of its corner masses in r–z, its fixed mass in planar): constraint, velocity
-/// and position.
+/// Phase 4 for a point from its summed force `f` (boundary loads included) and mass `m`
+/// (the sum of its corner masses in r–z, its fixed mass in planar), its constraint index
+/// `ci` and its position `x0` and velocity `u0`: constraint, velocity and position.
 #[inline(always)]
-fn advance_summed(c: &PointCtx, p: usize, f: Vec2, m: f64) -> Result<PointUpdate, PointFault> {
+fn advance_summed(
+    c: &PointCtx,
+    f: Vec2,
+    m: f64,
+    ci: u32,
+    x0: Vec2,
+    u0: Vec2,
+) -> Result<PointUpdate, PointFault> {
     if !(m > 0.0) {
         return Err(PointFault::NonPositiveMass { mass: m });
     }
-    let ci = c.bc.constraint_of[p];
     let fc = if ci != NONE {
         c.bc.constraints[ci as usize].apply_force(f)
     } else {
         f
     };
-    let u0 = c.u[p];
     let mut u1 = u0 + fc * (c.dt / m);
     if ci != NONE {
         u1 = c.bc.constraints[ci as usize].apply_velocity(u1);
     }
-    if !u1.is_finite() {
+    // Finite iff both components are: `v·0` is ±0 for a finite `v` and NaN otherwise
+    // (the test of `Vec2::is_finite` with one comparison instead of two).
+    if !(u1.x * 0.0 + u1.y * 0.0 == 0.0) {
         return Err(PointFault::NonFinite {
             quantity: "velocity",
         });
     }
     Ok(PointUpdate {
-        x: c.x[p] + (u0 + u1) * c.hdt,
+        x: x0 + (u0 + u1) * c.hdt,
         u: u1,
         mass: m,
         force: f,
@@ -806,7 +813,8 @@ impl Simulation {
                 &mut points.mass[..np],
                 &mut points.force[..np],
             );
-            let (x0, u0, active) = (&pctx.x[..np], &pctx.u[..np], &erosion.point_active[..np]);
+            let (x0, u0) = (&pctx.x[..np], &pctx.u[..np]);
+            let (active, cof) = (&erosion.point_active[..np], &bc.constraint_of[..np]);
             for p in 0..np {
                 // [erosion] A dropped point (no live zone, mass discarded) stays put.
                 if !active[p] {
@@ -814,7 +822,7 @@ impl Simulation {
                     continue;
                 }
                 let m = if rz { mass[p] } else { pctx.fixed_mass[p] };
-                match advance_summed(&pctx, p, force[p], m) {
+                match advance_summed(&pctx, force[p], m, cof[p], x0[p], u0[p]) {
                     Ok(r) => {
                         (x_new[p], un[p], mass[p]) = (r.x, r.u, r.mass);
                     }
