@@ -676,11 +676,12 @@ impl Simulation {
             // (scatter_corners). The zero goes through `black_box` so that the stores stay in
             // this loop instead of becoming two more passes (`memset`) over the points.
             let zero = std::hint::black_box(Vec2::ZERO);
-            let np = x_half.len();
+            let xh = &mut x_half[..];
+            let np = xh.len();
             let (x0, u0) = (&points.x[..np], &points.u[..np]);
             let (pf, pm) = (&mut points.force[..np], &mut points.mass[..np]);
             for p in 0..np {
-                x_half[p] = x0[p] + u0[p] * hdt;
+                xh[p] = x0[p] + u0[p] * hdt;
                 pf[p] = zero;
                 pm[p] = zero.x;
             }
@@ -807,7 +808,8 @@ impl Simulation {
                 &mut points.mass,
             );
             let mut fault = None;
-            let np = x_new.len();
+            let xn = &mut x_new[..];
+            let np = xn.len();
             let (un, mass, force) = (
                 &mut u_new[..np],
                 &mut points.mass[..np],
@@ -818,13 +820,13 @@ impl Simulation {
             for p in 0..np {
                 // [erosion] A dropped point (no live zone, mass discarded) stays put.
                 if !active[p] {
-                    (x_new[p], un[p], mass[p], force[p]) = (x0[p], u0[p], 0.0, Vec2::ZERO);
+                    (xn[p], un[p], mass[p], force[p]) = (x0[p], u0[p], 0.0, Vec2::ZERO);
                     continue;
                 }
                 let m = if rz { mass[p] } else { pctx.fixed_mass[p] };
                 match advance_summed(&pctx, force[p], m, cof[p], x0[p], u0[p]) {
                     Ok(r) => {
-                        (x_new[p], un[p], mass[p]) = (r.x, r.u, r.mass);
+                        (xn[p], un[p], mass[p]) = (r.x, r.u, r.mass);
                     }
                     Err(f) => {
                         fault.get_or_insert((p, f));
