@@ -28,8 +28,8 @@ impl Material {
     ) -> Result<MaterialState, MaterialError> {
         match self {
             Material::IdealGas(g) => g.update(state, inc),
-            Material::Metal(m) => update_metal(m, state, inc),
-            Material::Jh2(j) => update_jh2(j, state, inc),
+            Material::Metal(m) => update_metal(m, state, *inc),
+            Material::Jh2(j) => update_jh2(j, state, *inc),
         }
     }
 
@@ -71,21 +71,24 @@ impl Material {
 }
 
 /// [`Metal::update`], one out-of-line function for every caller of [`Material::update`].
+/// The increment is passed by value so that the caller builds its copy in memory on this
+/// path only (the inlined ideal gas reads it from registers).
 #[inline(never)]
 fn update_metal(
     m: &Metal,
     state: &MaterialState,
-    inc: &Increment,
+    inc: Increment,
 ) -> Result<MaterialState, MaterialError> {
-    m.update(state, inc)
+    m.update(state, &inc)
 }
 
-/// [`Jh2::update`], one out-of-line function for every caller of [`Material::update`].
+/// [`Jh2::update`], one out-of-line function for every caller of [`Material::update`]
+/// (the increment by value, as for [`update_metal`]).
 #[inline(never)]
 fn update_jh2(
     j: &Jh2,
     state: &MaterialState,
-    inc: &Increment,
+    inc: Increment,
 ) -> Result<MaterialState, MaterialError> {
-    j.update(state, inc)
+    j.update(state, &inc)
 }
