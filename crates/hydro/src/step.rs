@@ -362,6 +362,13 @@ fn advance_summed(
     })
 }
 
+/// The serial point loop's fault path: keep the first (out of line, like [`zone_fault`]).
+#[cold]
+#[inline(never)]
+fn point_fault(fault: &mut Option<(usize, PointFault)>, p: usize, f: PointFault) {
+    fault.get_or_insert((p, f));
+}
+
 /// Read-only inputs of the corrector (phases 5–6).
 struct CorrectCtx<'a> {
     quads: &'a [[u32; 4]],
@@ -542,17 +549,30 @@ fn correct_range<const RZ: bool>(
         };
         match correct_zone::<RZ>(c, z, zo) {
             Ok(cand) => best = best.min(cand),
-            // [erosion] Optionally a degenerate zone is marked (eroded at phase 8); the
-            // work of its forces stays in its energy, so the books close.
-            Err(f) if is_degenerate(&f) && erosion.mark_degenerate(z) => {
-                state.energy += compatible_work(c, z);
-            }
-            Err(f) => {
-                fault.get_or_insert((z, f));
-            }
+            Err(f) => zone_fault(c, erosion, z, f, state, &mut fault),
         }
     }
     (best, fault)
+}
+
+/// [`correct_range`]'s fault path, out of line so that the zone loop keeps its registers.
+#[cold]
+#[inline(never)]
+fn zone_fault(
+    c: &CorrectCtx,
+    erosion: &ErosionState,
+    z: usize,
+    f: ZoneFault,
+    state: &mut MaterialState,
+    fault: &mut Option<(usize, ZoneFault)>,
+) {
+    // [erosion] Optionally a degenerate zone is marked (eroded at phase 8); the work of its
+    // forces stays in its energy, so the books close.
+    if is_degenerate(&f) && erosion.mark_degenerate(z) {
+        state.energy += compatible_work(c, z);
+    } else {
+        fault.get_or_insert((z, f));
+    }
 }
 
 crate::simd::multiversion! {
@@ -828,9 +848,7 @@ impl Simulation {
                     Ok(r) => {
                         (xn[p], un[p], mass[p]) = (r.x, r.u, r.mass);
                     }
-                    Err(f) => {
-                        fault.get_or_insert((p, f));
-                    }
+                    Err(f) => point_fault(&mut fault, p, f),
                 }
             }
             fault
