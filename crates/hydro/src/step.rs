@@ -283,31 +283,90 @@ fn advance_point(c: &PointCtx, p: usize) -> Result<PointUpdate, PointFault> {
     if !c.rz {
         m = c.fixed_mass[p];
     }
+    advance_summed(c, f, m, c.bc.constraint_of[p], c.x[p], c.u[p])
+}
+
+/// The serial form of phase 4's sums: `force[p] = ext[p] + Σ F_c`, `mass[p] = Σ m_c` (r–z)
+/// over the corners of each point, accumulated by walking the zones in index order and
+/// adding each corner to its point. `mesh.point_corners` lists a point's corners in
+/// ascending corner index `4z + k`, the order in which this walk reaches them, so each sum
+/// adds the same terms in the same order as [`advance_point`]'s gather: the same bits,
+/// without a corner-list lookup per corner.
+///
+/// `force` and `mass` arrive cleared to +0 (by the half-step pass of [`Simulation::step`]);
+/// `ext` is +0 except at `loaded` (phase 3 writes only there), so the sums start from
+/// `ext[p]` as the gather's do once the loaded points' loads are copied in.
+#[allow(clippy::too_many_arguments)]
+fn scatter_corners(
+    quads: &[[u32; 4]],
+    pred: &[Predicted],
+    corner_force: &[[Vec2; 4]],
+    ext: &[Vec2],
+    loaded: &[u32],
+    rz: bool,
+    force: &mut [Vec2],
+    mass: &mut [f64],
+) {
+    let np = force.len();
+    let mass = &mut mass[..np];
+    for &p in loaded {
+        force[p as usize] = ext[p as usize];
+    }
+    for ((q, f), pr) in quads.iter().zip(corner_force).zip(pred) {
+        for k in 0..4 {
+            let p = q[k] as usize;
+            force[p] += f[k];
+            if rz {
+                mass[p] += pr.mass[k];
+            }
+        }
+    }
+}
+
+/// Phase 4 for a point from its summed force `f` (boundary loads included) and mass `m`
+/// (the sum of its corner masses in r–z, its fixed mass in planar), its constraint index
+/// `ci` and its position `x0` and velocity `u0`: constraint, velocity and position.
+#[inline(always)]
+fn advance_summed(
+    c: &PointCtx,
+    f: Vec2,
+    m: f64,
+    ci: u32,
+    x0: Vec2,
+    u0: Vec2,
+) -> Result<PointUpdate, PointFault> {
     if !(m > 0.0) {
         return Err(PointFault::NonPositiveMass { mass: m });
     }
-    let ci = c.bc.constraint_of[p];
     let fc = if ci != NONE {
         c.bc.constraints[ci as usize].apply_force(f)
     } else {
         f
     };
-    let u0 = c.u[p];
     let mut u1 = u0 + fc * (c.dt / m);
     if ci != NONE {
         u1 = c.bc.constraints[ci as usize].apply_velocity(u1);
     }
-    if !u1.is_finite() {
+    // Finite iff both components are: `v·0` is ±0 for a finite `v` and NaN otherwise
+    // (the test of `Vec2::is_finite` with one comparison instead of two).
+    if !(u1.x * 0.0 + u1.y * 0.0 == 0.0) {
         return Err(PointFault::NonFinite {
             quantity: "velocity",
         });
     }
     Ok(PointUpdate {
-        x: c.x[p] + (u0 + u1) * c.hdt,
+        x: x0 + (u0 + u1) * c.hdt,
         u: u1,
         mass: m,
         force: f,
     })
+}
+
+/// The serial point loop's fault path: keep the first (out of line, like [`zone_fault`]).
+#[cold]
+#[inline(never)]
+fn point_fault(fault: &mut Option<(usize, PointFault)>, p: usize, f: PointFault) {
+    fault.get_or_insert((p, f));
 }
 
 /// Read-only inputs of the corrector (phases 5–6).
@@ -360,12 +419,17 @@ fn correct_zone<const RZ: bool>(
         ubar[k] = (c.u[p] + c.u1[p]) * 0.5;
     }
     let g1 = compute_zone_geometry(&x1, RZ);
-    let ms = g1.min_side_area();
-    if !(ms > 0.0) {
-        return Err(ZoneFault::Inverted {
-            stage: "end-of-step",
-            area: ms,
-        });
+    // All four sides positive is the common case and implies min > 0; otherwise the
+    // NaN-ignoring minimum decides, as before.
+    let sa = &g1.side_area;
+    if !(sa[0] > 0.0 && sa[1] > 0.0 && sa[2] > 0.0 && sa[3] > 0.0) {
+        let ms = g1.min_side_area();
+        if !(ms > 0.0) {
+            return Err(ZoneFault::Inverted {
+                stage: "end-of-step",
+                area: ms,
+            });
+        }
     }
     let pz = &c.pred[z];
     let force = &c.force[z];
@@ -449,6 +513,19 @@ fn correct_range<const RZ: bool>(
     start: usize,
     out: ZoneSlices,
 ) -> (DtCandidate, Option<(usize, ZoneFault)>) {
+    // The point arrays cut to one length and the zone arrays to another, so that one bounds
+    // check per index covers all the arrays of its kind.
+    let (np, nz) = (c.u.len(), c.quads.len());
+    let c = &CorrectCtx {
+        xh: &c.xh[..np],
+        x1: &c.x1[..np],
+        u1: &c.u1[..np],
+        zbody: &c.zbody[..nz],
+        pred: &c.pred[..nz],
+        force: &c.force[..nz],
+        zmass: &c.zmass[..nz],
+        ..*c
+    };
     let (mut best, mut fault) = (DtCandidate::NONE, None);
     let it = out
         .volume
@@ -472,17 +549,30 @@ fn correct_range<const RZ: bool>(
         };
         match correct_zone::<RZ>(c, z, zo) {
             Ok(cand) => best = best.min(cand),
-            // [erosion] Optionally a degenerate zone is marked (eroded at phase 8); the
-            // work of its forces stays in its energy, so the books close.
-            Err(f) if is_degenerate(&f) && erosion.mark_degenerate(z) => {
-                state.energy += compatible_work(c, z);
-            }
-            Err(f) => {
-                fault.get_or_insert((z, f));
-            }
+            Err(f) => zone_fault(c, erosion, z, f, state, &mut fault),
         }
     }
     (best, fault)
+}
+
+/// [`correct_range`]'s fault path, out of line so that the zone loop keeps its registers.
+#[cold]
+#[inline(never)]
+fn zone_fault(
+    c: &CorrectCtx,
+    erosion: &ErosionState,
+    z: usize,
+    f: ZoneFault,
+    state: &mut MaterialState,
+    fault: &mut Option<(usize, ZoneFault)>,
+) {
+    // [erosion] Optionally a degenerate zone is marked (eroded at phase 8); the work of its
+    // forces stays in its energy, so the books close.
+    if is_degenerate(&f) && erosion.mark_degenerate(z) {
+        state.energy += compatible_work(c, z);
+    } else {
+        fault.get_or_insert((z, f));
+    }
 }
 
 crate::simd::multiversion! {
@@ -602,10 +692,19 @@ impl Simulation {
         // 4 more in the corrector.
         let half = |(xh, (x, u)): (&mut Vec2, (&Vec2, &Vec2))| *xh = *x + *u * hdt;
         if serial {
-            x_half
-                .iter_mut()
-                .zip(points.x.iter().zip(points.u.iter()))
-                .for_each(half);
+            // The same pass clears `points.force` and `points.mass` for phase 4's serial sums
+            // (scatter_corners). The zero goes through `black_box` so that the stores stay in
+            // this loop instead of becoming two more passes (`memset`) over the points.
+            let zero = std::hint::black_box(Vec2::ZERO);
+            let xh = &mut x_half[..];
+            let np = xh.len();
+            let (x0, u0) = (&points.x[..np], &points.u[..np]);
+            let (pf, pm) = (&mut points.force[..np], &mut points.mass[..np]);
+            for p in 0..np {
+                xh[p] = x0[p] + u0[p] * hdt;
+                pf[p] = zero;
+                pm[p] = zero.x;
+            }
         } else {
             x_half
                 .par_iter_mut()
@@ -716,17 +815,40 @@ impl Simulation {
                 }
             };
         let fault = if serial {
+            // The sums by one walk over the zones (same order, same bits; scatter_corners),
+            // into `points.force` and `points.mass`, then each point advanced from them.
+            scatter_corners(
+                &mesh.zones.points,
+                predicted,
+                corner_force,
+                ext_force,
+                &bc.loaded_points,
+                rz,
+                &mut points.force,
+                &mut points.mass,
+            );
             let mut fault = None;
-            let it = x_new
-                .iter_mut()
-                .zip(u_new.iter_mut())
-                .zip(points.mass.iter_mut())
-                .zip(points.force.iter_mut())
-                .map(|(((a, b), c), d)| (a, b, c, d))
-                .enumerate();
-            for pt in it {
-                if let Some(e) = advance(pt) {
-                    fault.get_or_insert(e);
+            let xn = &mut x_new[..];
+            let np = xn.len();
+            let (un, mass, force) = (
+                &mut u_new[..np],
+                &mut points.mass[..np],
+                &mut points.force[..np],
+            );
+            let (x0, u0) = (&pctx.x[..np], &pctx.u[..np]);
+            let (active, cof) = (&erosion.point_active[..np], &bc.constraint_of[..np]);
+            for p in 0..np {
+                // [erosion] A dropped point (no live zone, mass discarded) stays put.
+                if !active[p] {
+                    (xn[p], un[p], mass[p], force[p]) = (x0[p], u0[p], 0.0, Vec2::ZERO);
+                    continue;
+                }
+                let m = if rz { mass[p] } else { pctx.fixed_mass[p] };
+                match advance_summed(&pctx, force[p], m, cof[p], x0[p], u0[p]) {
+                    Ok(r) => {
+                        (xn[p], un[p], mass[p]) = (r.x, r.u, r.mass);
+                    }
+                    Err(f) => point_fault(&mut fault, p, f),
                 }
             }
             fault
