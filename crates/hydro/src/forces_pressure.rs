@@ -13,7 +13,8 @@
 //! `ė_q` is last cycle's heating rate beyond `−P dV` (the viscous and hourglass work), as
 //! PENNANT's `calcStateAtHalf` does.
 
-use crate::geometry::ZoneGeom;
+use crate::geometry::{ZoneGeom, ZoneGeom4};
+use crate::lanes::{F4, V4};
 use crate::vec2::Vec2;
 
 /// Predicted specific energy at the half step (J/kg).
@@ -35,6 +36,14 @@ pub fn compute_half_step_energy(
 pub fn add_pressure_forces(g: &ZoneGeom, p: f64, f: &mut [Vec2; 4]) {
     for (k, fk) in f.iter_mut().enumerate() {
         *fk += g.corner_normal(k) * p;
+    }
+}
+
+/// [`add_pressure_forces`] of four zones at once (one per lane), the same bits.
+#[inline(always)]
+pub(crate) fn add_pressure_forces4(g: &ZoneGeom4, p: F4, f: &mut [V4; 4]) {
+    for (k, fk) in f.iter_mut().enumerate() {
+        *fk = *fk + g.corner_normal(k) * p;
     }
 }
 

@@ -8,6 +8,7 @@
 //! The surface vector of side `k` is `S_k = rot₉₀(e_k − c)`, `e_k` the edge midpoint; the
 //! outward area-normal of corner `k` is `n_k = S_{k−1} − S_k = ∂A/∂x_k`.
 
+use crate::lanes::{F4, V4};
 use crate::vec2::Vec2;
 
 /// The geometry of one zone at one time level.
@@ -70,6 +71,64 @@ pub fn compute_zone_geometry(x: &[Vec2; 4], rz: bool) -> ZoneGeom {
         volume = area;
     }
     ZoneGeom {
+        center: c,
+        side_area,
+        area,
+        volume,
+        surf,
+    }
+}
+
+/// [`ZoneGeom`] of four zones at once, one per lane ([`crate::lanes`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ZoneGeom4 {
+    pub center: V4,
+    pub side_area: [F4; 4],
+    pub area: F4,
+    pub volume: F4,
+    pub surf: [V4; 4],
+}
+
+impl ZoneGeom4 {
+    /// [`ZoneGeom::corner_normal`], lane by lane.
+    #[inline(always)]
+    pub fn corner_normal(&self, k: usize) -> V4 {
+        self.surf[(k + 3) & 3] - self.surf[k]
+    }
+
+    /// [`ZoneGeom::min_side_area`], lane by lane.
+    #[inline(always)]
+    pub fn min_side_area(&self) -> F4 {
+        self.side_area[0]
+            .min(self.side_area[1])
+            .min(self.side_area[2].min(self.side_area[3]))
+    }
+}
+
+/// [`compute_zone_geometry`] of four zones at once (lane `l` the zone with points
+/// `x[k]` lane `l`): the same operations in the same order, so the same bits.
+#[inline(always)]
+pub(crate) fn compute_zone_geometry4(x: &[V4; 4], rz: bool) -> ZoneGeom4 {
+    let c = (x[0] + x[1] + x[2] + x[3]) * 0.25;
+    let mut side_area = [F4::ZERO; 4];
+    let mut surf = [V4::ZERO; 4];
+    let mut area = F4::ZERO;
+    let mut volume = F4::ZERO;
+    for k in 0..4 {
+        let a = x[k];
+        let b = x[(k + 1) & 3];
+        let sa = 0.5 * (b - a).cross(c - a);
+        side_area[k] = sa;
+        area = area + sa;
+        if rz {
+            volume = volume + sa * (a.x + b.x + c.x) * (1.0 / 3.0);
+        }
+        surf[k] = ((a + b) * 0.5 - c).rot_ccw();
+    }
+    if !rz {
+        volume = area;
+    }
+    ZoneGeom4 {
         center: c,
         side_area,
         area,

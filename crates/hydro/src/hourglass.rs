@@ -15,7 +15,8 @@
 
 use material::ParamError;
 
-use crate::geometry::ZoneGeom;
+use crate::geometry::{ZoneGeom, ZoneGeom4};
+use crate::lanes::{F4, V4};
 use crate::vec2::Vec2;
 
 /// TTS coefficients.
@@ -86,6 +87,41 @@ pub fn add_tts_forces(
     }
     for k in 0..4 {
         f[k] += side[k] - side[(k + 3) & 3];
+    }
+}
+
+/// [`add_tts_forces`] of four zones at once (one per lane; `mass_frac[k]` side `k`'s
+/// fractions), the same operations in the same order, so the same bits.
+#[inline(always)]
+pub(crate) fn add_tts_forces4(
+    g: &ZoneGeom4,
+    mass_frac: &[F4; 4],
+    rho: F4,
+    c: F4,
+    p: &HourglassParams,
+    f: &mut [V4; 4],
+) {
+    if p.alpha == 0.0 {
+        return;
+    }
+    let cc = c.max(F4::splat(p.sound_speed_min));
+    let coef = p.alpha * cc * cc;
+    let a = &g.side_area;
+    let (a01, a23) = (a[0] * a[1], a[2] * a[3]);
+    let inv_all = F4::splat(1.0) / (a01 * a23);
+    let inv = [
+        a[1] * a23 * inv_all,
+        a[0] * a23 * inv_all,
+        a[3] * a01 * inv_all,
+        a[2] * a01 * inv_all,
+    ];
+    let mut side = [V4::ZERO; 4];
+    for k in 0..4 {
+        let rho_side = rho * mass_frac[k] * g.area * inv[k];
+        side[k] = g.surf[k] * (-coef * (rho_side - rho));
+    }
+    for k in 0..4 {
+        f[k] = f[k] + (side[k] - side[(k + 3) & 3]);
     }
 }
 

@@ -25,6 +25,7 @@ pub mod finite;
 pub mod forces_pressure;
 pub mod geometry;
 pub mod hourglass;
+pub(crate) mod lanes;
 pub mod measure;
 pub mod mesh;
 pub mod problem;

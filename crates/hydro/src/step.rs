@@ -27,17 +27,18 @@ use rayon::prelude::*;
 use crate::boundary::{compute_segment_forces, Boundaries};
 use crate::erosion::{is_degenerate, ErosionState};
 use crate::error::{HydroError, PointFault, ZoneFault};
-use crate::forces_pressure::{add_pressure_forces, compute_half_step_energy};
-use crate::geometry::{compute_char_length2, compute_zone_geometry};
-use crate::hourglass::{add_tts_forces, HourglassParams};
+use crate::forces_pressure::{add_pressure_forces, add_pressure_forces4, compute_half_step_energy};
+use crate::geometry::{compute_char_length2, compute_zone_geometry, compute_zone_geometry4};
+use crate::hourglass::{add_tts_forces, add_tts_forces4, HourglassParams};
+use crate::lanes::{F4, V4};
 use crate::mesh::{PointCorners, NONE};
 use crate::problem::Geometry;
 use crate::simulation::{BodyRt, Predicted, Simulation, StepInfo};
 use crate::stress::{add_stress_forces, compute_velocity_gradient, predict_half_step_deviator};
 use crate::timestep::{choose_dt, compute_zone_dt, fit_to_stop, Controls, DtCandidate, DtReason};
 use crate::vec2::Vec2;
-use crate::viscosity::{add_edge_viscosity, FarPoints, ViscosityModel, ViscosityParams};
-use crate::viscosity_tensor::add_tensor_viscosity;
+use crate::viscosity::{add_edge_viscosity, FarPoints, FarTables, ViscosityModel, ViscosityParams};
+use crate::viscosity_tensor::{add_tensor_viscosity, add_tensor_viscosity4};
 
 const MIN_LEN: usize = 256;
 /// Zones per task of the zone loops (phases 1–2 and 5–6).
@@ -183,8 +184,104 @@ fn far_points(c: &PredictCtx, z: usize, k: usize) -> FarPoints {
     ]
 }
 
+/// [`predict_zone`] for the four zones `z0..z0 + 4` at once, one per lane
+/// ([`crate::lanes`]), the same operations in the same order in each lane (so the same
+/// bits). Only for the common case: four live zones without strength, the tensor viscosity,
+/// and no fault; returns false (and writes nothing) otherwise, and the caller runs
+/// [`predict_zone`] on each zone instead, which also reports the fault.
+#[inline(always)]
+fn predict_block<const RZ: bool>(
+    c: &PredictCtx,
+    erosion: &ErosionState,
+    z0: usize,
+    pred: &mut [Predicted],
+    force: &mut [[Vec2; 4]],
+) -> bool {
+    for z in z0..z0 + 4 {
+        if !erosion.live[z] || c.bodies[c.zbody[z] as usize].strength {
+            return false;
+        }
+    }
+    // Phase 1: the block's points, struct of arrays.
+    let mut xh = [V4::ZERO; 4];
+    let mut u0 = [V4::ZERO; 4];
+    for l in 0..4 {
+        let q = c.quads[z0 + l];
+        for k in 0..4 {
+            let p = q[k] as usize;
+            xh[k].set(l, c.xh[p]);
+            u0[k].set(l, c.u[p]);
+        }
+    }
+    let g = compute_zone_geometry4(&xh, RZ);
+    if !g.min_side_area().gt(F4::ZERO).all() {
+        return false;
+    }
+    let (mut rho, mut p, mut cs) = (F4::ZERO, F4::ZERO, F4::ZERO);
+    for l in 0..4 {
+        let z = z0 + l;
+        let m = c.zmass[z];
+        let st = &c.zstate[z];
+        let volume = g.volume.0[l];
+        rho.0[l] = m / volume;
+        let e_half = compute_half_step_energy(
+            st.energy,
+            st.pressure,
+            volume,
+            c.zvol[z],
+            m,
+            c.dt,
+            c.zheat[z],
+        );
+        let body = &c.bodies[c.zbody[z] as usize];
+        match body.material.pressure_sound_speed(st, rho.0[l], e_half) {
+            Ok((pl, cl)) if pl.is_finite() && cl.is_finite() => (p.0[l], cs.0[l]) = (pl, cl),
+            _ => return false,
+        }
+    }
+    // Phase 2.
+    let mut f = [V4::ZERO; 4];
+    add_pressure_forces4(&g, p, &mut f);
+    let far = FarTables {
+        prev: c.far_prev,
+        next: c.far_next,
+        x: c.xh,
+        u: c.u,
+    };
+    let (qz, du) = add_tensor_viscosity4(&g, &xh, &u0, &far, z0, rho, cs, c.viscosity, &mut f);
+    let mut frac = [F4::ZERO; 4];
+    for l in 0..4 {
+        let fr = &c.zfrac[z0 + l];
+        for k in 0..4 {
+            frac[k].0[l] = fr[k];
+        }
+    }
+    add_tts_forces4(&g, &frac, rho, cs, c.hourglass, &mut f);
+    let mut mass = [F4::ZERO; 4];
+    if RZ {
+        let ma = rho * g.area;
+        for k in 0..4 {
+            mass[k] = ma * 0.5 * (frac[k] + frac[(k + 3) & 3]);
+        }
+    }
+    for l in 0..4 {
+        force[l] = [f[0].get(l), f[1].get(l), f[2].get(l), f[3].get(l)];
+        pred[l] = Predicted {
+            mass: [mass[0].0[l], mass[1].0[l], mass[2].0[l], mass[3].0[l]],
+            pressure: p.0[l],
+            sound_speed: cs.0[l],
+            density: rho.0[l],
+            q: qz.0[l],
+            du: du.0[l],
+        };
+    }
+    true
+}
+
 /// Phases 1–2 for the zones `start..start + pred.len()` (`pred`, `force` their records),
-/// in index order; returns the first fault (lowest index) not absorbed by erosion.
+/// in index order; returns the first fault (lowest index) not absorbed by erosion. The
+/// zones go by blocks of four ([`predict_block`]) where they can, one by one
+/// ([`predict_zone`]) otherwise.
 #[inline(always)]
 fn predict_range<const RZ: bool>(
     c: &PredictCtx,
@@ -194,23 +291,34 @@ fn predict_range<const RZ: bool>(
     force: &mut [[Vec2; 4]],
 ) -> Option<(usize, ZoneFault)> {
     let mut fault = None;
-    for (i, (out, f)) in pred.iter_mut().zip(force.iter_mut()).enumerate() {
-        let z = start + i;
-        // [erosion] An eroded zone exerts no force.
-        if !erosion.live[z] {
-            *out = erosion.dead_predicted(z);
-            *f = [Vec2::ZERO; 4];
+    let blocks = c.viscosity.model == ViscosityModel::Tensor;
+    for b in (0..pred.len()).step_by(4) {
+        let e = (b + 4).min(pred.len());
+        if blocks
+            && e == b + 4
+            && predict_block::<RZ>(c, erosion, start + b, &mut pred[b..e], &mut force[b..e])
+        {
             continue;
         }
-        match predict_zone::<RZ>(c, z, f) {
-            Ok(p) => *out = p,
-            // [erosion] Optionally a degenerate zone is marked (eroded at phase 8) and
-            // exerts no force this cycle; its last masses stay.
-            Err(e) if is_degenerate(&e) && erosion.mark_degenerate(z) => {
-                (*f, out.q, out.du) = ([Vec2::ZERO; 4], 0.0, 0.0);
+        for i in b..e {
+            let (out, f) = (&mut pred[i], &mut force[i]);
+            let z = start + i;
+            // [erosion] An eroded zone exerts no force.
+            if !erosion.live[z] {
+                *out = erosion.dead_predicted(z);
+                *f = [Vec2::ZERO; 4];
+                continue;
             }
-            Err(e) => {
-                fault.get_or_insert((z, e));
+            match predict_zone::<RZ>(c, z, f) {
+                Ok(p) => *out = p,
+                // [erosion] Optionally a degenerate zone is marked (eroded at phase 8) and
+                // exerts no force this cycle; its last masses stay.
+                Err(e) if is_degenerate(&e) && erosion.mark_degenerate(z) => {
+                    (*f, out.q, out.du) = ([Vec2::ZERO; 4], 0.0, 0.0);
+                }
+                Err(e) => {
+                    fault.get_or_insert((z, e));
+                }
             }
         }
     }

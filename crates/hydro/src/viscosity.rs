@@ -34,6 +34,7 @@
 use material::ParamError;
 
 use crate::geometry::ZoneGeom;
+use crate::lanes::{F4, M4, V4};
 use crate::vec2::Vec2;
 
 /// Whether the Christensen-type limiter is applied.
@@ -186,6 +187,81 @@ pub fn edge_limiter(
         .min(2.0 * rm)
         .min(2.0 * rp)
         .clamp(0.0, 1.0)
+}
+
+/// The mesh's far-point tables with the point positions and velocities, for the block
+/// form of the limiter ([`edge_limiter4`]): the far points of edge `k` of zone `z` are
+/// `prev[4z + k]`, `next[4z + k]` ([`NO_POINT`] where there is none).
+#[derive(Clone, Copy)]
+pub(crate) struct FarTables<'a> {
+    pub prev: &'a [u32],
+    pub next: &'a [u32],
+    pub x: &'a [Vec2],
+    pub u: &'a [Vec2],
+}
+
+/// "No far point" in [`FarTables`] (the mesh's `NONE`).
+pub(crate) const NO_POINT: u32 = crate::mesh::NONE;
+
+/// [`edge_limiter`] of edge `k` of four zones at once (lane `l` zone `z0 + l`, points `x`,
+/// `u`, `1/|Δx_k|` `inv_len`), where `need` holds; 0 elsewhere. The same operations in the
+/// same order as [`edge_limiter`] in each lane, so the same bits; the far points are read
+/// only for the lanes whose edge compresses.
+#[inline(always)]
+pub(crate) fn edge_limiter4(
+    x: &[V4; 4],
+    u: &[V4; 4],
+    k: usize,
+    inv_len: F4,
+    need: M4,
+    far: &FarTables,
+    z0: usize,
+) -> F4 {
+    let k1 = (k + 1) & 3;
+    let e = (x[k1] - x[k]) * inv_len;
+    let grad = (u[k1] - u[k]).dot(e) * inv_len;
+    let act = need.and(grad.lt(F4::ZERO));
+    if !act.any() {
+        return F4::ZERO;
+    }
+    let (mut px, mut pu, mut nx, mut nu) = (V4::ZERO, V4::ZERO, V4::ZERO, V4::ZERO);
+    let (mut has_p, mut has_n) = (M4::FALSE, M4::FALSE);
+    for l in 0..4 {
+        if !act.get(l) {
+            continue;
+        }
+        let i = 4 * (z0 + l) + k;
+        let (fp, fnx) = (far.prev[i], far.next[i]);
+        if fp != NO_POINT {
+            px.set(l, far.x[fp as usize]);
+            pu.set(l, far.u[fp as usize]);
+            has_p.0[l] = !0;
+        }
+        if fnx != NO_POINT {
+            nx.set(l, far.x[fnx as usize]);
+            nu.set(l, far.u[fnx as usize]);
+            has_n.0[l] = !0;
+        }
+    }
+    let rm = ratio4((u[k] - pu).dot(e), (x[k] - px).dot(e), grad);
+    let rp = ratio4((nu - u[k1]).dot(e), (nx - x[k1]).dot(e), grad);
+    // A missing side takes the other's ratio; with both missing ψ = 0.
+    let (rm, rp) = (has_p.select(rm, rp), has_n.select(rp, rm));
+    let psi = (0.5 * (rm + rp))
+        .min(2.0 * rm)
+        .min(2.0 * rp)
+        .clamp(0.0, 1.0);
+    act.and(has_p.or(has_n)).select(psi, F4::ZERO)
+}
+
+/// [`ratio`], lane by lane.
+#[inline(always)]
+fn ratio4(num: F4, den: F4, grad: F4) -> F4 {
+    let den = den
+        .abs()
+        .gt(F4::splat(TINY))
+        .select(den, F4::copysign_of(TINY, den));
+    num / (den * grad)
 }
 
 /// Add the edge-viscosity corner forces; returns `(q, du)`: the zone's largest edge

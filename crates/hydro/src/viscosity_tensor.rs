@@ -22,9 +22,12 @@
 //! Every corner force is a sum of such differences, so the forces of a zone sum to zero;
 //! the work is dissipative for the compression it acts on (Campbell & Shashkov §4).
 
-use crate::geometry::ZoneGeom;
+use crate::geometry::{ZoneGeom, ZoneGeom4};
+use crate::lanes::{F4, M4, V4};
 use crate::vec2::Vec2;
-use crate::viscosity::{edge_limiter, FarPoints, Limiter, ViscosityParams};
+use crate::viscosity::{
+    edge_limiter, edge_limiter4, FarPoints, FarTables, Limiter, ViscosityParams,
+};
 
 /// Add the tensor-viscosity corner forces; returns `(q, du)`: the zone's largest
 /// viscous pressure `ρ [a + √(a² + (c₁c)²)] δ` (Pa) and largest corner velocity jump `δ`
@@ -151,6 +154,124 @@ pub fn add_tensor_viscosity(
     }
     for k in 0..4 {
         f[k] += side[k] - side[(k + 3) & 3];
+    }
+    (qmax, dumax)
+}
+
+/// [`add_tensor_viscosity`] of four zones at once (lane `l` zone `z0 + l`; [`crate::lanes`]):
+/// in each lane the same operations in the same order, so the same bits. A corner that
+/// does not compress has its terms selected to the zero the scalar form leaves them at,
+/// and a zone with no compressing corner keeps its forces untouched, as the scalar form's
+/// early return does. Returns `(q, du)` per lane.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn add_tensor_viscosity4(
+    g: &ZoneGeom4,
+    x: &[V4; 4],
+    u: &[V4; 4],
+    far: &FarTables,
+    z0: usize,
+    rho: F4,
+    c: F4,
+    p: &ViscosityParams,
+    f: &mut [V4; 4],
+) -> (F4, F4) {
+    let zc = g.center;
+    let uc = (u[0] + u[1] + u[2] + u[3]) * 0.25;
+    let mut emid = [V4::ZERO; 4];
+    let mut umid = [V4::ZERO; 4];
+    for k in 0..4 {
+        let k1 = (k + 1) & 3;
+        emid[k] = (x[k] + x[k1]) * 0.5;
+        umid[k] = (u[k] + u[k1]) * 0.5;
+    }
+    let mut comp = [M4::FALSE; 4];
+    let mut any = M4::FALSE;
+    for k in 0..4 {
+        let km = (k + 3) & 3;
+        let num = (uc - u[k]).cross(emid[km] - emid[k]) - (umid[km] - umid[k]).cross(zc - x[k]);
+        comp[k] = num.lt(F4::ZERO);
+        any = any.or(comp[k]);
+    }
+    if !any.any() {
+        return (F4::ZERO, F4::ZERO);
+    }
+    let mut inv_e = [F4::ZERO; 4];
+    let mut elen = [F4::ZERO; 4];
+    for k in 0..4 {
+        elen[k] = (x[(k + 1) & 3] - x[k]).length();
+        inv_e[k] = elen[k]
+            .gt(F4::splat(1e-300))
+            .select(F4::splat(1.0) / elen[k], F4::ZERO);
+    }
+    let mut psi = [F4::ZERO; 4];
+    if p.limiter == Limiter::Christensen {
+        for k in 0..4 {
+            let need = comp[k].or(comp[(k + 1) & 3]).and(inv_e[k].gt(F4::ZERO));
+            if need.any() {
+                psi[k] = edge_limiter4(x, u, k, inv_e[k], need, far, z0);
+            }
+        }
+    }
+    let mut edu = [V4::ZERO; 4];
+    let mut keep = [F4::ZERO; 4];
+    for k in 0..4 {
+        edu[k] = u[(k + 1) & 3] - u[k];
+        keep[k] = 1.0 - psi[k];
+    }
+    let q2 = p.quadratic * 0.25 * (p.gamma + 1.0);
+    let q1c = p.linear * c;
+    let mut q_prev = [V4::ZERO; 4];
+    let mut q_next = [V4::ZERO; 4];
+    let mut w = [F4::ZERO; 4];
+    let mut cosang = [F4::ZERO; 4];
+    let mut qmax = F4::ZERO;
+    let mut dumax = F4::ZERO;
+    for k in 0..4 {
+        let on = comp[k];
+        if !on.any() {
+            continue;
+        }
+        let km = (k + 3) & 3;
+        let (x0, x1, x2, x3) = (x[k], emid[k], zc, emid[km]);
+        let (u0, u1, u2, u3) = (u[k], umid[k], uc, umid[km]);
+        let area = 0.5 * (x2 - x0).cross(x3 - x1);
+        let cs = 4.0 * (x3 - x0).dot(x1 - x0) * inv_e[km] * inv_e[k];
+        let sin2 = 1.0 - cs * cs;
+        let angle = on.and(sin2.ge(F4::splat(1e-4)));
+        w[k] = angle.select(area / sin2, F4::ZERO);
+        cosang[k] = angle.select(cs, F4::ZERO);
+        let dxx1 = (x1 + x2 - x0 - x3) * 0.5;
+        let dxx2 = (x2 + x3 - x0 - x1) * 0.5;
+        let (d1, d2) = (dxx1.length2(), dxx2.length2());
+        let duav = (u0 + u1 + u2 + u3) * 0.25;
+        let (t1, t2) = (dxx1.dot(duav), dxx2.dot(duav));
+        let first = (t1 * t1 * d2).gt(t2 * t2 * d1);
+        let r2 = first.select(d1, d2) / first.select(d2, d1);
+        let minelen = elen[km].min(elen[k]);
+        let evol = (4.0 * area * r2.sqrt()).min(4.0 * minelen * minelen).sqrt();
+        let du = (u1 + u2 - u0 - u3)
+            .length2()
+            .max((u2 + u3 - u0 - u1).length2())
+            .sqrt();
+        let a = q2 * du;
+        let s = a + (a * a + q1c * q1c).sqrt();
+        let mu = rho * evol * s;
+        q_prev[k] = on.select_v(edu[km] * (mu * keep[km] * inv_e[km]), V4::ZERO);
+        q_next[k] = on.select_v(edu[k] * (mu * keep[k] * inv_e[k]), V4::ZERO);
+        let qk = rho * s * du;
+        qmax = on.and(qk.gt(qmax)).select(qk, qmax);
+        dumax = on.and(du.gt(dumax)).select(du, dumax);
+    }
+    let mut side = [V4::ZERO; 4];
+    for k in 0..4 {
+        let k1 = (k + 1) & 3;
+        side[k] = ((q_next[k] + q_prev[k] * cosang[k]) * w[k]
+            + (q_prev[k1] + q_next[k1] * cosang[k1]) * w[k1])
+            * inv_e[k];
+    }
+    for k in 0..4 {
+        f[k] = any.select_v(f[k] + (side[k] - side[(k + 3) & 3]), f[k]);
     }
     (qmax, dumax)
 }

@@ -1,0 +1,347 @@
+//! Four-lane values for the zone kernels that work on blocks of four zones (no physics
+//! here): [`F4`] holds one `f64` per zone of the block, [`V4`] a [`Vec2`] per zone as
+//! separate x and y lanes (struct of arrays), [`M4`] a per-lane condition.
+//!
+//! Every operation is the scalar one applied lane by lane (`F4::add` is `a[l] + b[l]` for
+//! each lane `l`, `V4::cross` is `a.x·b.y − a.y·b.x` as [`Vec2::cross`], …), so a block
+//! kernel written with these types does, in each lane, the same IEEE operations in the
+//! same order as the scalar kernel it mirrors, and gives the same bits. The lane loops are
+//! written out so that LLVM's straight-line vectoriser turns each into one 4-wide
+//! instruction in the AVX2 copy of the zone loops ([`crate::simd`]) and two 2-wide ones in
+//! the baseline copy.
+
+use core::ops::{Add, Div, Mul, Neg, Sub};
+
+use crate::vec2::Vec2;
+
+/// One `f64` per lane.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct F4(pub [f64; 4]);
+
+/// One condition per lane, all bits set (true) or none (false), as a vector comparison
+/// gives it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct M4(pub [u64; 4]);
+
+#[inline(always)]
+fn mask(b: bool) -> u64 {
+    (b as u64).wrapping_neg()
+}
+
+impl M4 {
+    pub const FALSE: M4 = M4([0; 4]);
+
+    /// Lane `l`'s condition.
+    #[inline(always)]
+    pub fn get(self, l: usize) -> bool {
+        self.0[l] != 0
+    }
+
+    /// Whether any lane holds.
+    #[inline(always)]
+    pub fn any(self) -> bool {
+        (self.0[0] | self.0[1] | self.0[2] | self.0[3]) != 0
+    }
+
+    /// Whether every lane holds.
+    #[inline(always)]
+    pub fn all(self) -> bool {
+        (self.0[0] & self.0[1] & self.0[2] & self.0[3]) != 0
+    }
+
+    #[inline(always)]
+    pub fn and(self, o: M4) -> M4 {
+        M4([
+            self.0[0] & o.0[0],
+            self.0[1] & o.0[1],
+            self.0[2] & o.0[2],
+            self.0[3] & o.0[3],
+        ])
+    }
+
+    #[inline(always)]
+    pub fn or(self, o: M4) -> M4 {
+        M4([
+            self.0[0] | o.0[0],
+            self.0[1] | o.0[1],
+            self.0[2] | o.0[2],
+            self.0[3] | o.0[3],
+        ])
+    }
+
+    /// `if self { a } else { b }`, lane by lane.
+    #[inline(always)]
+    pub fn select(self, a: F4, b: F4) -> F4 {
+        let s = |l: usize| {
+            f64::from_bits((a.0[l].to_bits() & self.0[l]) | (b.0[l].to_bits() & !self.0[l]))
+        };
+        F4([s(0), s(1), s(2), s(3)])
+    }
+
+    /// `if self { a } else { b }` for vectors, lane by lane.
+    #[inline(always)]
+    pub fn select_v(self, a: V4, b: V4) -> V4 {
+        V4 {
+            x: self.select(a.x, b.x),
+            y: self.select(a.y, b.y),
+        }
+    }
+}
+
+macro_rules! lanes {
+    ($f:expr, $($a:ident),+) => {
+        F4([$f($($a.0[0]),+), $f($($a.0[1]),+), $f($($a.0[2]),+), $f($($a.0[3]),+)])
+    };
+}
+
+macro_rules! cmp {
+    ($name:ident, $op:tt) => {
+        /// The comparison, lane by lane (false where either is NaN, as the scalar one).
+        #[inline(always)]
+        pub fn $name(self, o: F4) -> M4 {
+            M4([
+                mask(self.0[0] $op o.0[0]),
+                mask(self.0[1] $op o.0[1]),
+                mask(self.0[2] $op o.0[2]),
+                mask(self.0[3] $op o.0[3]),
+            ])
+        }
+    };
+}
+
+impl F4 {
+    pub const ZERO: F4 = F4([0.0; 4]);
+
+    #[inline(always)]
+    pub const fn splat(v: f64) -> F4 {
+        F4([v; 4])
+    }
+
+    #[inline(always)]
+    pub fn sqrt(self) -> F4 {
+        lanes!(f64::sqrt, self)
+    }
+
+    /// [`f64::min`], lane by lane.
+    #[inline(always)]
+    pub fn min(self, o: F4) -> F4 {
+        lanes!(f64::min, self, o)
+    }
+
+    /// [`f64::max`], lane by lane.
+    #[inline(always)]
+    pub fn max(self, o: F4) -> F4 {
+        lanes!(f64::max, self, o)
+    }
+
+    /// [`f64::clamp`], lane by lane.
+    #[inline(always)]
+    pub fn clamp(self, lo: f64, hi: f64) -> F4 {
+        lanes!(|v: f64| v.clamp(lo, hi), self)
+    }
+
+    /// [`f64::abs`], lane by lane.
+    #[inline(always)]
+    pub fn abs(self) -> F4 {
+        lanes!(f64::abs, self)
+    }
+
+    /// `v.copysign(sign)`, lane by lane.
+    #[inline(always)]
+    pub fn copysign_of(v: f64, sign: F4) -> F4 {
+        lanes!(|s: f64| v.copysign(s), sign)
+    }
+
+    cmp!(lt, <);
+    cmp!(gt, >);
+    cmp!(ge, >=);
+}
+
+impl Add for F4 {
+    type Output = F4;
+    #[inline(always)]
+    fn add(self, o: F4) -> F4 {
+        lanes!(|a: f64, b: f64| a + b, self, o)
+    }
+}
+
+impl Sub for F4 {
+    type Output = F4;
+    #[inline(always)]
+    fn sub(self, o: F4) -> F4 {
+        lanes!(|a: f64, b: f64| a - b, self, o)
+    }
+}
+
+impl Mul for F4 {
+    type Output = F4;
+    #[inline(always)]
+    fn mul(self, o: F4) -> F4 {
+        lanes!(|a: f64, b: f64| a * b, self, o)
+    }
+}
+
+impl Div for F4 {
+    type Output = F4;
+    #[inline(always)]
+    fn div(self, o: F4) -> F4 {
+        lanes!(|a: f64, b: f64| a / b, self, o)
+    }
+}
+
+impl Neg for F4 {
+    type Output = F4;
+    #[inline(always)]
+    fn neg(self) -> F4 {
+        lanes!(|a: f64| -a, self)
+    }
+}
+
+impl Mul<f64> for F4 {
+    type Output = F4;
+    #[inline(always)]
+    fn mul(self, a: f64) -> F4 {
+        self * F4::splat(a)
+    }
+}
+
+impl Mul<F4> for f64 {
+    type Output = F4;
+    #[inline(always)]
+    fn mul(self, v: F4) -> F4 {
+        F4::splat(self) * v
+    }
+}
+
+impl Sub<F4> for f64 {
+    type Output = F4;
+    #[inline(always)]
+    fn sub(self, v: F4) -> F4 {
+        F4::splat(self) - v
+    }
+}
+
+/// One [`Vec2`] per lane, x and y in separate lanes.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct V4 {
+    pub x: F4,
+    pub y: F4,
+}
+
+impl V4 {
+    pub const ZERO: V4 = V4 {
+        x: F4::ZERO,
+        y: F4::ZERO,
+    };
+
+    /// Lane `l` as a [`Vec2`].
+    #[inline(always)]
+    pub fn get(&self, l: usize) -> Vec2 {
+        Vec2::new(self.x.0[l], self.y.0[l])
+    }
+
+    /// Set lane `l` to `v`.
+    #[inline(always)]
+    pub fn set(&mut self, l: usize, v: Vec2) {
+        self.x.0[l] = v.x;
+        self.y.0[l] = v.y;
+    }
+
+    /// [`Vec2::dot`], lane by lane.
+    #[inline(always)]
+    pub fn dot(self, o: V4) -> F4 {
+        self.x * o.x + self.y * o.y
+    }
+
+    /// [`Vec2::cross`], lane by lane.
+    #[inline(always)]
+    pub fn cross(self, o: V4) -> F4 {
+        self.x * o.y - self.y * o.x
+    }
+
+    /// [`Vec2::rot_ccw`], lane by lane.
+    #[inline(always)]
+    pub fn rot_ccw(self) -> V4 {
+        V4 {
+            x: -self.y,
+            y: self.x,
+        }
+    }
+
+    #[inline(always)]
+    pub fn length2(self) -> F4 {
+        self.dot(self)
+    }
+
+    #[inline(always)]
+    pub fn length(self) -> F4 {
+        self.length2().sqrt()
+    }
+}
+
+impl Add for V4 {
+    type Output = V4;
+    #[inline(always)]
+    fn add(self, o: V4) -> V4 {
+        V4 {
+            x: self.x + o.x,
+            y: self.y + o.y,
+        }
+    }
+}
+
+impl Sub for V4 {
+    type Output = V4;
+    #[inline(always)]
+    fn sub(self, o: V4) -> V4 {
+        V4 {
+            x: self.x - o.x,
+            y: self.y - o.y,
+        }
+    }
+}
+
+impl Mul<F4> for V4 {
+    type Output = V4;
+    #[inline(always)]
+    fn mul(self, a: F4) -> V4 {
+        V4 {
+            x: self.x * a,
+            y: self.y * a,
+        }
+    }
+}
+
+impl Mul<f64> for V4 {
+    type Output = V4;
+    #[inline(always)]
+    fn mul(self, a: f64) -> V4 {
+        self * F4::splat(a)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lanes_are_the_scalar_operations() {
+        let a = F4([1.5, -0.0, f64::NAN, 3.0]);
+        let b = F4([2.0, 0.0, 1.0, f64::NAN]);
+        for l in 0..4 {
+            let (x, y) = (a.0[l], b.0[l]);
+            assert_eq!((a + b).0[l].to_bits(), (x + y).to_bits());
+            assert_eq!((a * b).0[l].to_bits(), (x * y).to_bits());
+            assert_eq!(a.min(b).0[l].to_bits(), x.min(y).to_bits());
+            assert_eq!(a.lt(b).get(l), x < y);
+            assert_eq!(a.ge(b).get(l), x >= y);
+            let m = a.gt(b);
+            assert_eq!(
+                m.select(a, b).0[l].to_bits(),
+                if x > y { x } else { y }.to_bits()
+            );
+        }
+        let m = F4([1.0, 0.0, 0.0, 0.0]).gt(F4::ZERO);
+        assert!(m.any() && !m.all());
+    }
+}
