@@ -186,7 +186,8 @@ fn far_points(c: &PredictCtx, z: usize, k: usize) -> FarPoints {
 
 /// [`predict_zone`] for the four zones `z0..z0 + 4` at once, one per lane
 /// ([`crate::lanes`]), the same operations in the same order in each lane (so the same
-/// bits). Only for the common case: four live zones without strength, the tensor viscosity,
+/// bits). Only for the common case: four live zones without strength (`strength`: whether
+/// any body has it), the tensor viscosity,
 /// and no fault; returns false (and writes nothing) otherwise, and the caller runs
 /// [`predict_zone`] on each zone instead, which also reports the fault.
 #[inline(always)]
@@ -194,23 +195,26 @@ fn predict_block<const RZ: bool>(
     c: &PredictCtx,
     erosion: &ErosionState,
     z0: usize,
+    strength: bool,
     pred: &mut [Predicted],
     force: &mut [[Vec2; 4]],
 ) -> bool {
-    for z in z0..z0 + 4 {
-        if !erosion.live[z] || c.bodies[c.zbody[z] as usize].strength {
-            return false;
-        }
+    if !erosion.live[z0..z0 + 4].iter().all(|&l| l) {
+        return false;
+    }
+    if strength && (z0..z0 + 4).any(|z| c.bodies[c.zbody[z] as usize].strength) {
+        return false;
     }
     // Phase 1: the block's points, struct of arrays.
     let mut xh = [V4::ZERO; 4];
     let mut u0 = [V4::ZERO; 4];
-    for l in 0..4 {
-        let q = c.quads[z0 + l];
+    let n = c.xh.len().min(c.u.len());
+    let (xs, us) = (&c.xh[..n], &c.u[..n]);
+    for (l, q) in c.quads[z0..z0 + 4].iter().enumerate() {
         for k in 0..4 {
             let p = q[k] as usize;
-            xh[k].set(l, c.xh[p]);
-            u0[k].set(l, c.u[p]);
+            xh[k].set(l, xs[p]);
+            u0[k].set(l, us[p]);
         }
     }
     let g = compute_zone_geometry4(&xh, RZ);
@@ -292,11 +296,20 @@ fn predict_range<const RZ: bool>(
 ) -> Option<(usize, ZoneFault)> {
     let mut fault = None;
     let blocks = c.viscosity.model == ViscosityModel::Tensor;
+    // Whether any body has strength (else the blocks need not look the bodies up).
+    let strength = c.bodies.iter().any(|b| b.strength);
     for b in (0..pred.len()).step_by(4) {
         let e = (b + 4).min(pred.len());
         if blocks
             && e == b + 4
-            && predict_block::<RZ>(c, erosion, start + b, &mut pred[b..e], &mut force[b..e])
+            && predict_block::<RZ>(
+                c,
+                erosion,
+                start + b,
+                strength,
+                &mut pred[b..e],
+                &mut force[b..e],
+            )
         {
             continue;
         }

@@ -227,42 +227,47 @@ pub(crate) fn add_tensor_viscosity4(
     let mut cosang = [F4::ZERO; 4];
     let mut qmax = F4::ZERO;
     let mut dumax = F4::ZERO;
-    for k in 0..4 {
-        let on = comp[k];
-        if !on.any() {
-            continue;
-        }
-        let km = (k + 3) & 3;
-        let (x0, x1, x2, x3) = (x[k], emid[k], zc, emid[km]);
-        let (u0, u1, u2, u3) = (u[k], umid[k], uc, umid[km]);
-        let area = 0.5 * (x2 - x0).cross(x3 - x1);
-        let cs = 4.0 * (x3 - x0).dot(x1 - x0) * inv_e[km] * inv_e[k];
-        let sin2 = 1.0 - cs * cs;
-        let angle = on.and(sin2.ge(F4::splat(1e-4)));
-        w[k] = angle.select(area / sin2, F4::ZERO);
-        cosang[k] = angle.select(cs, F4::ZERO);
-        let dxx1 = (x1 + x2 - x0 - x3) * 0.5;
-        let dxx2 = (x2 + x3 - x0 - x1) * 0.5;
-        let (d1, d2) = (dxx1.length2(), dxx2.length2());
-        let duav = (u0 + u1 + u2 + u3) * 0.25;
-        let (t1, t2) = (dxx1.dot(duav), dxx2.dot(duav));
-        let first = (t1 * t1 * d2).gt(t2 * t2 * d1);
-        let r2 = first.select(d1, d2) / first.select(d2, d1);
-        let minelen = elen[km].min(elen[k]);
-        let evol = (4.0 * area * r2.sqrt()).min(4.0 * minelen * minelen).sqrt();
-        let du = (u1 + u2 - u0 - u3)
-            .length2()
-            .max((u2 + u3 - u0 - u1).length2())
-            .sqrt();
-        let a = q2 * du;
-        let s = a + (a * a + q1c * q1c).sqrt();
-        let mu = rho * evol * s;
-        q_prev[k] = on.select_v(edu[km] * (mu * keep[km] * inv_e[km]), V4::ZERO);
-        q_next[k] = on.select_v(edu[k] * (mu * keep[k] * inv_e[k]), V4::ZERO);
-        let qk = rho * s * du;
-        qmax = on.and(qk.gt(qmax)).select(qk, qmax);
-        dumax = on.and(du.gt(dumax)).select(du, dumax);
+    // Corner k (the loop written out, so that the corner indices are constants).
+    macro_rules! corner {
+        ($k:expr) => {{
+            let k: usize = $k;
+            let on = comp[k];
+            let km = (k + 3) & 3;
+            let (x0, x1, x2, x3) = (x[k], emid[k], zc, emid[km]);
+            let (u0, u1, u2, u3) = (u[k], umid[k], uc, umid[km]);
+            let area = 0.5 * (x2 - x0).cross(x3 - x1);
+            let cs = 4.0 * (x3 - x0).dot(x1 - x0) * inv_e[km] * inv_e[k];
+            let sin2 = 1.0 - cs * cs;
+            let angle = on.and(sin2.ge(F4::splat(1e-4)));
+            w[k] = angle.select(area / sin2, F4::ZERO);
+            cosang[k] = angle.select(cs, F4::ZERO);
+            let dxx1 = (x1 + x2 - x0 - x3) * 0.5;
+            let dxx2 = (x2 + x3 - x0 - x1) * 0.5;
+            let (d1, d2) = (dxx1.length2(), dxx2.length2());
+            let duav = (u0 + u1 + u2 + u3) * 0.25;
+            let (t1, t2) = (dxx1.dot(duav), dxx2.dot(duav));
+            let first = (t1 * t1 * d2).gt(t2 * t2 * d1);
+            let r2 = first.select(d1, d2) / first.select(d2, d1);
+            let minelen = elen[km].min(elen[k]);
+            let evol = (4.0 * area * r2.sqrt()).min(4.0 * minelen * minelen).sqrt();
+            let du = (u1 + u2 - u0 - u3)
+                .length2()
+                .max((u2 + u3 - u0 - u1).length2())
+                .sqrt();
+            let a = q2 * du;
+            let s = a + (a * a + q1c * q1c).sqrt();
+            let mu = rho * evol * s;
+            q_prev[k] = on.select_v(edu[km] * (mu * keep[km] * inv_e[km]), V4::ZERO);
+            q_next[k] = on.select_v(edu[k] * (mu * keep[k] * inv_e[k]), V4::ZERO);
+            let qk = rho * s * du;
+            qmax = on.and(qk.gt(qmax)).select(qk, qmax);
+            dumax = on.and(du.gt(dumax)).select(du, dumax);
+        }};
     }
+    corner!(0);
+    corner!(1);
+    corner!(2);
+    corner!(3);
     let mut side = [V4::ZERO; 4];
     for k in 0..4 {
         let k1 = (k + 1) & 3;
