@@ -222,22 +222,21 @@ fn predict_block<const RZ: bool>(
         return false;
     }
     let (mut rho, mut p, mut cs) = (F4::ZERO, F4::ZERO, F4::ZERO);
+    let b = z0..z0 + 4;
+    let (zmass, zstate, zvol) = (
+        &c.zmass[b.clone()],
+        &c.zstate[b.clone()],
+        &c.zvol[b.clone()],
+    );
+    let (zheat, zbody) = (&c.zheat[b.clone()], &c.zbody[b]);
     for l in 0..4 {
-        let z = z0 + l;
-        let m = c.zmass[z];
-        let st = &c.zstate[z];
+        let m = zmass[l];
+        let st = &zstate[l];
         let volume = g.volume.0[l];
         rho.0[l] = m / volume;
-        let e_half = compute_half_step_energy(
-            st.energy,
-            st.pressure,
-            volume,
-            c.zvol[z],
-            m,
-            c.dt,
-            c.zheat[z],
-        );
-        let body = &c.bodies[c.zbody[z] as usize];
+        let e_half =
+            compute_half_step_energy(st.energy, st.pressure, volume, zvol[l], m, c.dt, zheat[l]);
+        let body = &c.bodies[zbody[l] as usize];
         match body.material.pressure_sound_speed(st, rho.0[l], e_half) {
             Ok((pl, cl)) if pl.is_finite() && cl.is_finite() => (p.0[l], cs.0[l]) = (pl, cl),
             _ => return false,
@@ -254,8 +253,7 @@ fn predict_block<const RZ: bool>(
     };
     let (qz, du) = add_tensor_viscosity4(&g, &xh, &u0, &far, z0, rho, cs, c.viscosity, &mut f);
     let mut frac = [F4::ZERO; 4];
-    for l in 0..4 {
-        let fr = &c.zfrac[z0 + l];
+    for (l, fr) in c.zfrac[z0..z0 + 4].iter().enumerate() {
         for k in 0..4 {
             frac[k].0[l] = fr[k];
         }
