@@ -349,6 +349,156 @@ mod tests {
         );
     }
 
+    /// A small deterministic generator for the test zones (no `rand` dependency).
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// The block kernels ([`add_tensor_viscosity4`] with the block geometry, pressure and
+    /// TTS forces) give the same bits as the scalar ones zone by zone, over zones that
+    /// compress, expand, rotate or stand still, with far points present or missing, a
+    /// nearly straight corner angle, the limiter on and off, planar and r–z.
+    #[test]
+    fn block_kernels_are_the_scalar_ones_bit_for_bit() {
+        use crate::forces_pressure::{add_pressure_forces, add_pressure_forces4};
+        use crate::geometry::compute_zone_geometry4;
+        use crate::hourglass::{add_tts_forces, add_tts_forces4, HourglassParams};
+        use crate::viscosity::NO_POINT;
+        let mut rng = Lcg(12345);
+        let hg = HourglassParams {
+            alpha: 0.5,
+            sound_speed_min: 0.1,
+        };
+        let mut viscous_lanes = 0;
+        for trial in 0..400 {
+            let rz = trial % 2 == 1;
+            let limiter = if trial % 5 == 4 {
+                Limiter::None
+            } else {
+                Limiter::Christensen
+            };
+            let p = ViscosityParams {
+                limiter,
+                ..ViscosityParams::default()
+            };
+            // Zone l: points 12l..12l+4, far points 12l+4..12l+12.
+            let (mut xs, mut us) = (Vec::new(), Vec::new());
+            let (mut prev, mut next) = (vec![NO_POINT; 16], vec![NO_POINT; 16]);
+            let mut rho = F4::ZERO;
+            let mut c = F4::ZERO;
+            let mut frac = [F4::ZERO; 4];
+            for l in 0..4 {
+                let base = Vec2::new(1.0 + rng.next(), rng.next());
+                let h = 0.1 + rng.next();
+                let mut x = [
+                    base,
+                    base + Vec2::new(h, 0.0),
+                    base + Vec2::new(h, h),
+                    base + Vec2::new(0.0, h),
+                ];
+                for xk in x.iter_mut() {
+                    *xk += Vec2::new(rng.next() - 0.5, rng.next() - 0.5) * (0.3 * h);
+                }
+                if trial % 7 == 3 && l == 1 {
+                    // Point 1 on the straight line from point 0 to point 2.
+                    x[1] = (x[0] + x[2]) * 0.5;
+                }
+                let kind = (trial + l) % 4;
+                let field = |y: Vec2, r: &mut Lcg| match kind {
+                    0 => y * -0.7 + Vec2::new(r.next() - 0.5, r.next() - 0.5) * 0.2,
+                    1 => Vec2::new(-y.y, y.x),
+                    2 => Vec2::ZERO,
+                    _ => Vec2::new(r.next() - 0.5, r.next() - 0.5),
+                };
+                for xk in x {
+                    xs.push(xk);
+                    let v = field(xk, &mut rng);
+                    us.push(v);
+                }
+                for k in 0..4 {
+                    let (a, b) = (x[k], x[(k + 1) & 3]);
+                    let d = b - a;
+                    for (table, pt) in [(&mut prev, a - d), (&mut next, b + d)] {
+                        let pt = pt + Vec2::new(rng.next() - 0.5, rng.next() - 0.5) * (0.2 * h);
+                        if rng.next() < 0.8 {
+                            table[4 * l + k] = xs.len() as u32;
+                        }
+                        xs.push(pt);
+                        let v = field(pt, &mut rng);
+                        us.push(v);
+                    }
+                }
+                rho.0[l] = 0.5 + rng.next();
+                c.0[l] = rng.next();
+                let fr: [f64; 4] = [0.2, 0.3, 0.25, 0.25].map(|v| v + 0.05 * rng.next());
+                for k in 0..4 {
+                    frac[k].0[l] = fr[k];
+                }
+            }
+            let far = FarTables {
+                prev: &prev,
+                next: &next,
+                x: &xs,
+                u: &us,
+            };
+            let mut x4 = [V4::ZERO; 4];
+            let mut u4 = [V4::ZERO; 4];
+            for l in 0..4 {
+                for k in 0..4 {
+                    x4[k].set(l, xs[12 * l + k]);
+                    u4[k].set(l, us[12 * l + k]);
+                }
+            }
+            let g4 = compute_zone_geometry4(&x4, rz);
+            let press = F4([1.0, 0.0, 2.5, 0.3]);
+            let mut f4 = [V4::ZERO; 4];
+            add_pressure_forces4(&g4, press, &mut f4);
+            let (q4, du4) = add_tensor_viscosity4(&g4, &x4, &u4, &far, 0, rho, c, &p, &mut f4);
+            add_tts_forces4(&g4, &frac, rho, c, &hg, &mut f4);
+            for l in 0..4 {
+                let x: [Vec2; 4] = std::array::from_fn(|k| xs[12 * l + k]);
+                let u: [Vec2; 4] = std::array::from_fn(|k| us[12 * l + k]);
+                let g = compute_zone_geometry(&x, rz);
+                assert_eq!(g.volume.to_bits(), g4.volume.0[l].to_bits());
+                assert_eq!(g.area.to_bits(), g4.area.0[l].to_bits());
+                let mut f = [Vec2::ZERO; 4];
+                add_pressure_forces(&g, press.0[l], &mut f);
+                let farl = |k: usize| {
+                    let (a, b) = (prev[4 * l + k], next[4 * l + k]);
+                    [
+                        (a != NO_POINT).then(|| (xs[a as usize], us[a as usize])),
+                        (b != NO_POINT).then(|| (xs[b as usize], us[b as usize])),
+                    ]
+                };
+                let (q, du) = add_tensor_viscosity(&g, &x, &u, farl, rho.0[l], c.0[l], &p, &mut f);
+                let fr: [f64; 4] = std::array::from_fn(|k| frac[k].0[l]);
+                add_tts_forces(&g, &fr, rho.0[l], c.0[l], &hg, &mut f);
+                assert_eq!(q.to_bits(), q4.0[l].to_bits(), "trial {trial} lane {l}");
+                assert_eq!(du.to_bits(), du4.0[l].to_bits(), "trial {trial} lane {l}");
+                for k in 0..4 {
+                    let b = f4[k].get(l);
+                    assert_eq!(
+                        (f[k].x.to_bits(), f[k].y.to_bits()),
+                        (b.x.to_bits(), b.y.to_bits()),
+                        "trial {trial} lane {l} corner {k}"
+                    );
+                }
+                if q > 0.0 {
+                    viscous_lanes += 1;
+                }
+            }
+        }
+        // The viscosity acted in a good share of the lanes (the test is not vacuous).
+        assert!(viscous_lanes > 400, "{viscous_lanes} viscous lanes");
+    }
+
     #[test]
     fn no_force_in_expansion_or_rigid_rotation() {
         let p = ViscosityParams::default();
