@@ -21,7 +21,7 @@
 //! chunks of 256 zones, from a copy compiled for AVX2 where the CPU has it
 //! (`simd.rs`; the same bits as the baseline copy).
 
-use material::{Increment, MaterialState, Sym2, Work};
+use material::{Increment, Material, MaterialState, Sym2, Work};
 use rayon::prelude::*;
 
 use crate::boundary::{compute_segment_forces, Boundaries};
@@ -237,10 +237,19 @@ fn predict_block<const RZ: bool>(
         let e_half =
             compute_half_step_energy(st.energy, st.pressure, volume, zvol[l], m, c.dt, zheat[l]);
         let body = &c.bodies[zbody[l] as usize];
-        match body.material.pressure_sound_speed(st, rho.0[l], e_half) {
-            Ok((pl, cl)) if pl.is_finite() && cl.is_finite() => (p.0[l], cs.0[l]) = (pl, cl),
-            _ => return false,
+        let (pl, cl) = match &body.material {
+            // What `Material::pressure_sound_speed` does for an ideal gas, called directly
+            // so that it inlines.
+            Material::IdealGas(gas) => gas.pressure_sound_speed(rho.0[l], e_half),
+            other => match other.pressure_sound_speed(st, rho.0[l], e_half) {
+                Ok(v) => v,
+                Err(_) => return false,
+            },
+        };
+        if !(pl.is_finite() && cl.is_finite()) {
+            return false;
         }
+        (p.0[l], cs.0[l]) = (pl, cl);
     }
     // Phase 2.
     let mut f = [V4::ZERO; 4];
