@@ -19,7 +19,11 @@
 //! error reported is the one with the lowest index; phases 3 and 7 are serial. So the
 //! result does not depend on the number of threads, bit for bit. The zone loops run in
 //! chunks of 256 zones, from a copy compiled for AVX2 where the CPU has it
-//! (`simd.rs`; the same bits as the baseline copy).
+//! (`simd.rs`; the same bits as the baseline copy). Phases 1–2 take the zones four at a
+//! time where they can (`predict_block`: four live zones without strength, the tensor
+//! viscosity, no fault), one zone per lane of `lanes.rs`'s struct-of-arrays values, each
+//! lane doing the scalar `predict_zone`'s operations in the same order (the same bits);
+//! any other zone, and every zone of a block that faults, goes through `predict_zone`.
 
 use material::{Increment, Material, MaterialState, Sym2, Work};
 use rayon::prelude::*;

@@ -30,6 +30,11 @@
 //! (for shock heating) is the largest edge value `μ |Δu|` (Pa).
 //! PENNANT itself uses the Campbell–Shashkov (2001) tensor viscosity without a limiter;
 //! the edge form is chosen here for its limiter (see theory.md §5).
+//!
+//! The limiter has a second, four-zone form, `edge_limiter4` (the tensor viscosity's
+//! blocks of four zones, [`crate::viscosity_tensor`]): the same operations in each lane,
+//! so the same bits as [`edge_limiter`]; a change to the limiter's math must be made to
+//! both (the test `block_kernels_are_the_scalar_ones_bit_for_bit` compares them).
 
 use material::ParamError;
 

@@ -21,6 +21,14 @@
 //!
 //! Every corner force is a sum of such differences, so the forces of a zone sum to zero;
 //! the work is dissipative for the compression it acts on (Campbell & Shashkov §4).
+//!
+//! [`add_tensor_viscosity`] is the form for one zone; `add_tensor_viscosity4` the same for
+//! four zones at once (one per lane, [`crate::lanes`]), used by the predictor's blocks:
+//! in each lane the same operations in the same order, the branches of the scalar form
+//! (a corner that does not compress, a degenerate angle, the limiter's missing far points)
+//! turned into selections of the same values, so it gives the same bits (the test
+//! `block_kernels_are_the_scalar_ones_bit_for_bit`). A change to one form must be made to
+//! the other (the same holds for `edge_limiter` / `edge_limiter4` in [`crate::viscosity`]).
 
 use crate::geometry::{ZoneGeom, ZoneGeom4};
 use crate::lanes::{F4, M4, V4};
