@@ -306,9 +306,11 @@ fn predict_range<const RZ: bool>(
     force: &mut [[Vec2; 4]],
 ) -> Option<(usize, ZoneFault)> {
     let mut fault = None;
-    let blocks = c.viscosity.model == ViscosityModel::Tensor;
-    // Whether any body has strength (else the blocks need not look the bodies up).
+    // Whether any body has strength (else the blocks need not look the bodies up); with
+    // strength in every body no block can be taken.
     let strength = c.bodies.iter().any(|b| b.strength);
+    let blocks =
+        c.viscosity.model == ViscosityModel::Tensor && !c.bodies.iter().all(|b| b.strength);
     for b in (0..pred.len()).step_by(4) {
         let e = (b + 4).min(pred.len());
         if blocks
