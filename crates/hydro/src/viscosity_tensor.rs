@@ -25,10 +25,21 @@
 //!
 //! Every corner force is a sum of such differences, so the forces of a zone sum to zero;
 //! the work is dissipative for the compression it acts on (Campbell & Shashkov §4).
+//!
+//! [`add_tensor_viscosity`] is the form for one zone; `add_tensor_viscosity4` the same for
+//! four zones at once (one per lane, [`crate::lanes`]), used by the predictor's blocks:
+//! in each lane the same operations in the same order, the branches of the scalar form
+//! (a corner that does not compress, a degenerate angle, the limiter's missing far points)
+//! turned into selections of the same values, so it gives the same bits (the test
+//! `block_kernels_are_the_scalar_ones_bit_for_bit`). A change to one form must be made to
+//! the other (the same holds for `edge_limiter` / `edge_limiter4` in [`crate::viscosity`]).
 
-use crate::geometry::ZoneGeom;
+use crate::geometry::{ZoneGeom, ZoneGeom4};
+use crate::lanes::{F4, M4, V4};
 use crate::vec2::Vec2;
-use crate::viscosity::{edge_limiter, limited_edge_jump, FarPoints, Limiter, ViscosityParams};
+use crate::viscosity::{
+    edge_limiter, edge_limiter4, limited_edge_jump, FarPoints, FarTables, Limiter, ViscosityParams,
+};
 
 /// Add the tensor-viscosity corner forces; returns `(q, du)`: the zone's largest
 /// viscous pressure `ρ [a + √(a² + (c₁c)²)] δ` (Pa) and largest corner velocity jump `δ`
@@ -158,6 +169,139 @@ pub fn add_tensor_viscosity(
     (qmax, dumax)
 }
 
+/// [`add_tensor_viscosity`] of four zones at once (lane `l` zone `z0 + l`; [`crate::lanes`]):
+/// in each lane the same operations in the same order, so the same bits. A corner that
+/// does not compress has its terms selected to the zero the scalar form leaves them at,
+/// and a zone with no compressing corner keeps its forces untouched, as the scalar form's
+/// early return does. Returns `(q, du)` per lane.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn add_tensor_viscosity4(
+    g: &ZoneGeom4,
+    x: &[V4; 4],
+    u: &[V4; 4],
+    far: &FarTables,
+    z0: usize,
+    rho: F4,
+    c: F4,
+    p: &ViscosityParams,
+    f: &mut [V4; 4],
+) -> (F4, F4) {
+    let zc = g.center;
+    let uc = (u[0] + u[1] + u[2] + u[3]) * 0.25;
+    let mut emid = [V4::ZERO; 4];
+    let mut umid = [V4::ZERO; 4];
+    for k in 0..4 {
+        let k1 = (k + 1) & 3;
+        emid[k] = (x[k] + x[k1]) * 0.5;
+        umid[k] = (u[k] + u[k1]) * 0.5;
+    }
+    let mut comp = [M4::FALSE; 4];
+    let mut any = M4::FALSE;
+    for k in 0..4 {
+        let km = (k + 3) & 3;
+        let num = (uc - u[k]).cross(emid[km] - emid[k]) - (umid[km] - umid[k]).cross(zc - x[k]);
+        comp[k] = num.lt(F4::ZERO);
+        any = any.or(comp[k]);
+    }
+    if !any.any() {
+        return (F4::ZERO, F4::ZERO);
+    }
+    let mut inv_e = [F4::ZERO; 4];
+    let mut elen = [F4::ZERO; 4];
+    for k in 0..4 {
+        elen[k] = (x[(k + 1) & 3] - x[k]).length();
+        inv_e[k] = elen[k]
+            .gt(F4::splat(1e-300))
+            .select(F4::splat(1.0) / elen[k], F4::ZERO);
+    }
+    let mut psi = [F4::ZERO; 4];
+    if p.limiter != Limiter::None {
+        for k in 0..4 {
+            let need = comp[k].or(comp[(k + 1) & 3]).and(inv_e[k].gt(F4::ZERO));
+            if need.any() {
+                psi[k] = edge_limiter4(x, u, k, inv_e[k], need, far, z0);
+            }
+        }
+    }
+    // `limited_edge_jump` lane by lane: its branch on ψ > 0 as a selection
+    let mut edu = [V4::ZERO; 4];
+    let mut keep = [F4::ZERO; 4];
+    for k in 0..4 {
+        let k1 = (k + 1) & 3;
+        let du = u[k1] - u[k];
+        let pos = psi[k].gt(F4::ZERO);
+        if p.limiter == Limiter::Christensen {
+            let e = (x[k1] - x[k]) * inv_e[k];
+            edu[k] = pos.select_v(du - e * (psi[k] * du.dot(e)), du);
+            keep[k] = F4::splat(1.0);
+        } else {
+            edu[k] = du;
+            keep[k] = pos.select(1.0 - psi[k], F4::splat(1.0));
+        }
+    }
+    let q2 = p.quadratic * 0.25 * (p.gamma + 1.0);
+    let q1c = p.linear * c;
+    let mut q_prev = [V4::ZERO; 4];
+    let mut q_next = [V4::ZERO; 4];
+    let mut w = [F4::ZERO; 4];
+    let mut cosang = [F4::ZERO; 4];
+    let mut qmax = F4::ZERO;
+    let mut dumax = F4::ZERO;
+    // Corner k (the loop written out, so that the corner indices are constants).
+    macro_rules! corner {
+        ($k:expr) => {{
+            let k: usize = $k;
+            let on = comp[k];
+            let km = (k + 3) & 3;
+            let (x0, x1, x2, x3) = (x[k], emid[k], zc, emid[km]);
+            let (u0, u1, u2, u3) = (u[k], umid[k], uc, umid[km]);
+            let area = 0.5 * (x2 - x0).cross(x3 - x1);
+            let cs = 4.0 * (x3 - x0).dot(x1 - x0) * inv_e[km] * inv_e[k];
+            let sin2 = 1.0 - cs * cs;
+            let angle = on.and(sin2.ge(F4::splat(1e-4)));
+            w[k] = angle.select(area / sin2, F4::ZERO);
+            cosang[k] = angle.select(cs, F4::ZERO);
+            let dxx1 = (x1 + x2 - x0 - x3) * 0.5;
+            let dxx2 = (x2 + x3 - x0 - x1) * 0.5;
+            let (d1, d2) = (dxx1.length2(), dxx2.length2());
+            let duav = (u0 + u1 + u2 + u3) * 0.25;
+            let (t1, t2) = (dxx1.dot(duav), dxx2.dot(duav));
+            let first = (t1 * t1 * d2).gt(t2 * t2 * d1);
+            let r2 = first.select(d1, d2) / first.select(d2, d1);
+            let minelen = elen[km].min(elen[k]);
+            let evol = (4.0 * area * r2.sqrt()).min(4.0 * minelen * minelen).sqrt();
+            let du = (u1 + u2 - u0 - u3)
+                .length2()
+                .max((u2 + u3 - u0 - u1).length2())
+                .sqrt();
+            let a = q2 * du;
+            let s = a + (a * a + q1c * q1c).sqrt();
+            let mu = rho * evol * s;
+            q_prev[k] = on.select_v(edu[km] * (mu * keep[km] * inv_e[km]), V4::ZERO);
+            q_next[k] = on.select_v(edu[k] * (mu * keep[k] * inv_e[k]), V4::ZERO);
+            let qk = rho * s * du;
+            qmax = on.and(qk.gt(qmax)).select(qk, qmax);
+            dumax = on.and(du.gt(dumax)).select(du, dumax);
+        }};
+    }
+    corner!(0);
+    corner!(1);
+    corner!(2);
+    corner!(3);
+    let mut side = [V4::ZERO; 4];
+    for k in 0..4 {
+        let k1 = (k + 1) & 3;
+        side[k] = ((q_next[k] + q_prev[k] * cosang[k]) * w[k]
+            + (q_prev[k1] + q_next[k1] * cosang[k1]) * w[k1])
+            * inv_e[k];
+    }
+    for k in 0..4 {
+        f[k] = any.select_v(f[k] + (side[k] - side[(k + 3) & 3]), f[k]);
+    }
+    (qmax, dumax)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -224,6 +368,156 @@ mod tests {
             f[0].x + f[3].x,
             -q
         );
+    }
+
+    /// A small deterministic generator for the test zones (no `rand` dependency).
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// The block kernels ([`add_tensor_viscosity4`] with the block geometry, pressure and
+    /// TTS forces) give the same bits as the scalar ones zone by zone, over zones that
+    /// compress, expand, rotate or stand still, with far points present or missing, a
+    /// nearly straight corner angle, the limiter on and off, planar and r–z.
+    #[test]
+    fn block_kernels_are_the_scalar_ones_bit_for_bit() {
+        use crate::forces_pressure::{add_pressure_forces, add_pressure_forces4};
+        use crate::geometry::compute_zone_geometry4;
+        use crate::hourglass::{add_tts_forces, add_tts_forces4, HourglassParams};
+        use crate::viscosity::NO_POINT;
+        let mut rng = Lcg(12345);
+        let hg = HourglassParams {
+            alpha: 0.5,
+            sound_speed_min: 0.1,
+        };
+        let mut viscous_lanes = 0;
+        for trial in 0..400 {
+            let rz = trial % 2 == 1;
+            let limiter = match trial % 5 {
+                4 => Limiter::None,
+                3 => Limiter::ChristensenWholeJump,
+                _ => Limiter::Christensen,
+            };
+            let p = ViscosityParams {
+                limiter,
+                ..ViscosityParams::default()
+            };
+            // Zone l: points 12l..12l+4, far points 12l+4..12l+12.
+            let (mut xs, mut us) = (Vec::new(), Vec::new());
+            let (mut prev, mut next) = (vec![NO_POINT; 16], vec![NO_POINT; 16]);
+            let mut rho = F4::ZERO;
+            let mut c = F4::ZERO;
+            let mut frac = [F4::ZERO; 4];
+            for l in 0..4 {
+                let base = Vec2::new(1.0 + rng.next(), rng.next());
+                let h = 0.1 + rng.next();
+                let mut x = [
+                    base,
+                    base + Vec2::new(h, 0.0),
+                    base + Vec2::new(h, h),
+                    base + Vec2::new(0.0, h),
+                ];
+                for xk in x.iter_mut() {
+                    *xk += Vec2::new(rng.next() - 0.5, rng.next() - 0.5) * (0.3 * h);
+                }
+                if trial % 7 == 3 && l == 1 {
+                    // Point 1 on the straight line from point 0 to point 2.
+                    x[1] = (x[0] + x[2]) * 0.5;
+                }
+                let kind = (trial + l) % 4;
+                let field = |y: Vec2, r: &mut Lcg| match kind {
+                    0 => y * -0.7 + Vec2::new(r.next() - 0.5, r.next() - 0.5) * 0.2,
+                    1 => Vec2::new(-y.y, y.x),
+                    2 => Vec2::ZERO,
+                    _ => Vec2::new(r.next() - 0.5, r.next() - 0.5),
+                };
+                for xk in x {
+                    xs.push(xk);
+                    let v = field(xk, &mut rng);
+                    us.push(v);
+                }
+                for k in 0..4 {
+                    let (a, b) = (x[k], x[(k + 1) & 3]);
+                    let d = b - a;
+                    for (table, pt) in [(&mut prev, a - d), (&mut next, b + d)] {
+                        let pt = pt + Vec2::new(rng.next() - 0.5, rng.next() - 0.5) * (0.2 * h);
+                        if rng.next() < 0.8 {
+                            table[4 * l + k] = xs.len() as u32;
+                        }
+                        xs.push(pt);
+                        let v = field(pt, &mut rng);
+                        us.push(v);
+                    }
+                }
+                rho.0[l] = 0.5 + rng.next();
+                c.0[l] = rng.next();
+                let fr: [f64; 4] = [0.2, 0.3, 0.25, 0.25].map(|v| v + 0.05 * rng.next());
+                for k in 0..4 {
+                    frac[k].0[l] = fr[k];
+                }
+            }
+            let far = FarTables {
+                prev: &prev,
+                next: &next,
+                x: &xs,
+                u: &us,
+            };
+            let mut x4 = [V4::ZERO; 4];
+            let mut u4 = [V4::ZERO; 4];
+            for l in 0..4 {
+                for k in 0..4 {
+                    x4[k].set(l, xs[12 * l + k]);
+                    u4[k].set(l, us[12 * l + k]);
+                }
+            }
+            let g4 = compute_zone_geometry4(&x4, rz);
+            let press = F4([1.0, 0.0, 2.5, 0.3]);
+            let mut f4 = [V4::ZERO; 4];
+            add_pressure_forces4(&g4, press, &mut f4);
+            let (q4, du4) = add_tensor_viscosity4(&g4, &x4, &u4, &far, 0, rho, c, &p, &mut f4);
+            add_tts_forces4(&g4, &frac, rho, c, &hg, &mut f4);
+            for l in 0..4 {
+                let x: [Vec2; 4] = std::array::from_fn(|k| xs[12 * l + k]);
+                let u: [Vec2; 4] = std::array::from_fn(|k| us[12 * l + k]);
+                let g = compute_zone_geometry(&x, rz);
+                assert_eq!(g.volume.to_bits(), g4.volume.0[l].to_bits());
+                assert_eq!(g.area.to_bits(), g4.area.0[l].to_bits());
+                let mut f = [Vec2::ZERO; 4];
+                add_pressure_forces(&g, press.0[l], &mut f);
+                let farl = |k: usize| {
+                    let (a, b) = (prev[4 * l + k], next[4 * l + k]);
+                    [
+                        (a != NO_POINT).then(|| (xs[a as usize], us[a as usize])),
+                        (b != NO_POINT).then(|| (xs[b as usize], us[b as usize])),
+                    ]
+                };
+                let (q, du) = add_tensor_viscosity(&g, &x, &u, farl, rho.0[l], c.0[l], &p, &mut f);
+                let fr: [f64; 4] = std::array::from_fn(|k| frac[k].0[l]);
+                add_tts_forces(&g, &fr, rho.0[l], c.0[l], &hg, &mut f);
+                assert_eq!(q.to_bits(), q4.0[l].to_bits(), "trial {trial} lane {l}");
+                assert_eq!(du.to_bits(), du4.0[l].to_bits(), "trial {trial} lane {l}");
+                for k in 0..4 {
+                    let b = f4[k].get(l);
+                    assert_eq!(
+                        (f[k].x.to_bits(), f[k].y.to_bits()),
+                        (b.x.to_bits(), b.y.to_bits()),
+                        "trial {trial} lane {l} corner {k}"
+                    );
+                }
+                if q > 0.0 {
+                    viscous_lanes += 1;
+                }
+            }
+        }
+        // The viscosity acted in a good share of the lanes (the test is not vacuous).
+        assert!(viscous_lanes > 400, "{viscous_lanes} viscous lanes");
     }
 
     #[test]
