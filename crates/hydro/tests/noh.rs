@@ -134,7 +134,7 @@ fn noh_cylindrical_planar_converges_and_conserves_energy() {
     );
 }
 
-/// The r–z case with the default limiter, n = 25, 50, 100 (`SPALL_SLOW=1` adds 200): L1 of
+/// The r–z case with the longitudinal limiter (`Limiter::Christensen`), n = 25, 50, 100 (`SPALL_SLOW=1` adds 200): L1 of
 /// the density against the exact solution, observed order, the post-shock density, and
 /// against the unlimited viscosity on the same meshes (measured L1 1.580 / 0.826 / 0.413
 /// against 2.383 / 1.290 / 0.652). Before the limiter was restricted to the longitudinal

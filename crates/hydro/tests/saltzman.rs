@@ -22,7 +22,9 @@
 mod verify_common;
 
 use hydro::mesh::Mesh;
-use hydro::{Body, Boundary, Controls, Geometry, InitialVelocity, Problem, Simulation, Vec2};
+use hydro::{
+    Body, Boundary, Controls, Geometry, InitialVelocity, Limiter, Problem, Simulation, Vec2,
+};
 use material::ideal_gas::IdealGas;
 use material::Material;
 use verify_common::{inverted_zones, orders, slow};
@@ -99,6 +101,8 @@ fn problem(nx: usize, ny: usize, t_end: f64) -> Problem {
         dt_init: 1e-5,
         ..Controls::default()
     };
+    // the longitudinal-only limiter (not the default; README.md gives both forms' figures)
+    p.viscosity.limiter = Limiter::Christensen;
     p
 }
 
