@@ -187,11 +187,21 @@ struct XiRef {
     tb_n: f64,
 }
 
-/// The T̂-dependent factors: `fT(T̂)`, `η(T̂)`.
+/// The T̂-dependent factors: `fT(T̂)`, `η(T̂)` and their T̂-slopes (`WallThermal::eval`).
 #[derive(Clone, Copy, Debug)]
 struct AtT {
     f_t: f64,
+    df_t: f64,
     eta: f64,
+    deta: f64,
+}
+
+impl AtT {
+    /// As `WallThermal::eval` returns them.
+    #[inline]
+    fn tuple(&self) -> (f64, f64, f64, f64) {
+        (self.f_t, self.df_t, self.eta, self.deta)
+    }
 }
 
 /// Everything fixed over the call.
@@ -437,8 +447,13 @@ impl<'a, F: Fn(f64) -> (f64, f64)> Ctx<'a, F> {
     #[inline]
     fn at_t(&self, t: f64) -> AtT {
         self.memo_t.get(t, || {
-            let (f_t, _, eta, _) = self.thermal().eval(self.m, t);
-            AtT { f_t, eta }
+            let (f_t, df_t, eta, deta) = self.thermal().eval(self.m, t);
+            AtT {
+                f_t,
+                df_t,
+                eta,
+                deta,
+            }
         })
     }
 
@@ -618,7 +633,8 @@ impl<'a, F: Fn(f64) -> (f64, f64)> Ctx<'a, F> {
         let d = self.d;
         let xa = p.xi;
         let v0 = if self.tau > 0.0 { p.v } else { 0.0 };
-        let AtT { f_t, eta } = self.at_t(p.t);
+        let at_ta = self.at_t(p.t);
+        let AtT { f_t, eta, .. } = at_ta;
         let sa = self.s(xa);
         if !sa.is_finite() {
             return Err(MaterialError::NonFinite {
@@ -730,7 +746,15 @@ impl<'a, F: Fn(f64) -> (f64, f64)> Ctx<'a, F> {
         let t1 = if v1 == 0.0 || self.m.omega == 0.0 {
             p.t
         } else {
-            implicit_update_with(self.m, &self.heat(xi1), v1, h, p.t, &self.thermal())
+            implicit_update_with(
+                self.m,
+                &self.heat(xi1),
+                v1,
+                h,
+                p.t,
+                &self.thermal(),
+                Some(at_ta.tuple()),
+            )
         }
         .max(self.t_zone);
         rates.t_dot = if rates.v == 0.0 || self.m.omega == 0.0 {
@@ -828,7 +852,7 @@ impl<'a, F: Fn(f64) -> (f64, f64)> Ctx<'a, F> {
         let err_n = 0.25 * (dn - h * ra.n_dot).abs();
         // the Lie split's T̂ coupling: the solve holds η, fT at T̂a while T̂ rises by ΔT̂; the
         // rate error ∂ξ̇/∂T̂ ΔT̂ s/h, carried by the linear law, gives h |∂ξ̇/∂T̂ ΔT̂| (e^z−1−z)/z²
-        let (_, df_a, eta_a, de_a) = self.thermal().eval(self.m, p.t);
+        let (_, df_a, eta_a, de_a) = self.at_t(p.t).tuple();
         let at1 = self.at_xi(lin.xi1);
         let eta_f = eta_a * viscous_factor(lin.xi1).0;
         let dsg_dt = self.f_value * at1.b * df_a;
@@ -845,7 +869,7 @@ impl<'a, F: Fn(f64) -> (f64, f64)> Ctx<'a, F> {
         let err_couple = h * (dv_dt * (coarse.t - p.t)).abs() * g2;
         // heating q = a|ξ̇| + b ξ̇², coefficients frozen at ξ1 and T̂a
         let heat = self.heat(lin.xi1);
-        let AtT { f_t, eta } = self.at_t(p.t);
+        let AtT { f_t, eta, .. } = self.at_t(p.t);
         let a = heat.coef * heat.y_wall * f_t * heat.rate_per_xi_dot;
         let b = heat.coef * eta * heat.rate_per_xi_dot * heat.rate_per_xi_dot;
         let d1 = dg * (1.0 - z) / (2.0 - z);
@@ -855,7 +879,7 @@ impl<'a, F: Fn(f64) -> (f64, f64)> Ctx<'a, F> {
         let rate_max = ra.v.abs().max(v1.abs());
         // heating error of the ξ path's defect and coupling errors
         let t_nl = (a + 2.0 * b * rate_max) * (err_nl + err_couple);
-        let (_, df, _, de) = self.thermal().eval(self.m, coarse.t);
+        let (_, df, _, de) = self.at_t(coarse.t).tuple();
         let r1 = heat.rate_per_xi_dot * v1.abs();
         let dq_dt = heat.coef * (heat.y_wall * df + de * r1) * r1;
         let t_t = 0.5 * h * dq_dt.abs() * (coarse.t - p.t).abs();

@@ -355,11 +355,13 @@ pub(crate) fn implicit_update(
         h,
         t_a,
         &WallThermal::at(m, t_a),
+        None,
     )
 }
 
 /// [`implicit_update`] with the [`HeatingParts`] at ξ known and fT, η taken from the
-/// reference `thermal` (see [`WallThermal`]; typically at T̂a). Where the equation is mild
+/// reference `thermal` (see [`WallThermal`]; typically at T̂a); `at_a`, when given, is
+/// `thermal.eval(m, t_a)` already computed by the caller (the same values). Where the equation is mild
 /// (`|h q'| ≤ 1/2`) Newton starts from the linearised implicit value `T̂a + h q/(1 − h q')`
 /// (inside the bracket, as q' ≤ 0), so that one evaluation usually confirms it.
 pub(crate) fn implicit_update_with(
@@ -369,13 +371,14 @@ pub(crate) fn implicit_update_with(
     h: f64,
     t_a: f64,
     thermal: &WallThermal,
+    at_a: Option<(f64, f64, f64, f64)>,
 ) -> f64 {
     if xi_dot == 0.0 || m.omega == 0.0 || h == 0.0 {
         return t_a;
     }
     let (coef, y_wall) = (parts.coef, parts.y_wall);
     let rate = parts.rate_per_xi_dot * xi_dot.abs();
-    let (f_t_a, df_a, eta_a, de_a) = thermal.eval(m, t_a);
+    let (f_t_a, df_a, eta_a, de_a) = at_a.unwrap_or_else(|| thermal.eval(m, t_a));
     let q_a = coef * (y_wall * f_t_a + eta_a * rate) * rate;
     let dq_a = coef * (y_wall * df_a + de_a * rate) * rate;
     let (mut lo, mut hi) = (t_a, t_a + h * q_a);
