@@ -36,8 +36,10 @@
 //! - `εf,min` (`eps_f_min`) is a floor on the failure strain. At 0 (the published model) the
 //!   failure strain vanishes at `P* = −T*` and any plastic strain there fails the point at once.
 //! - Temperature is a record only (nothing depends on it):
-//!   `T = T0 + (E − E_cold(μ) − s:s/(4Gρ))/Cv`, with `E_cold` the exact integral of the elastic
-//!   polynomial along the cold compression path (bulking and fracture energy ignored).
+//!   `T = T0 + (E − E_el(μ, P) − s:s/(4Gρ))/Cv`, with `E_el` the exact integral of the elastic
+//!   polynomial along the cold compression path in compression and the energy `P²/(2K1ρ0)` of
+//!   the tension actually carried in expansion ([`Jh2::elastic_energy`]; bulking and fracture
+//!   energy ignored).
 //! - ΔP lives in [`MaterialState::bulking_pressure`] (a field added for this model).
 //! - `sound_speed` is the bulk EOS speed `√((dP/dμ)/ρ0)`; the elastic wave speed is
 //!   [`MaterialState::wave_speed`] from `bulk_modulus` and `shear_modulus` (G constant).
@@ -189,6 +191,23 @@ impl Jh2 {
             e += self.k3 * (0.5 * mu * (mu + 2.0) - 3.0 * mu + 3.0 * ln_u - m_u);
         }
         e / self.rho0
+    }
+
+    /// The recoverable elastic (volumetric) energy per unit mass (J/kg) at compression μ and
+    /// the pressure `p` actually carried, for the temperature record: the cold energy
+    /// [`Self::cold_energy`] in compression; in expansion the energy `p²/(2 K1 ρ0)` of the
+    /// tension actually carried (0 where the tension cut-off `−T(1−D)` holds P at 0, i.e. in
+    /// failed glass) — not the cold curve's `K1(ln(1+μ) − μ/(1+μ))/ρ0`, which grows without
+    /// bound as rubble expands at zero pressure and, subtracted from E, drove the record to
+    /// −10⁸ K in the Horz projectiles. Equal to the cold energy to O(μ³) where P = K1 μ.
+    #[inline]
+    pub fn elastic_energy(&self, mu: f64, p: f64) -> f64 {
+        if mu >= 0.0 {
+            self.cold_energy(mu)
+        } else {
+            let pt = p.min(0.0);
+            pt * pt / (2.0 * self.k1 * self.rho0)
+        }
     }
 
     /// Rate factor `1 + C ln ε̇*` for an equivalent strain rate `eps_dot` (1/s); 1 for ε̇* ≤ 1.
@@ -389,7 +408,7 @@ impl Jh2 {
         };
 
         let shear_energy = s_new.ddot(&s_new) / (4.0 * g * rho1);
-        let temperature = self.t0 + (energy - self.cold_energy(mu) - shear_energy) / self.cv;
+        let temperature = self.t0 + (energy - self.elastic_energy(mu, p) - shear_energy) / self.cv;
 
         let out = MaterialState {
             density: rho1,

@@ -446,6 +446,38 @@ fn uniaxial_tension_fractures_and_then_carries_no_tension() {
     assert_eq!(von_mises(&st.stress_dev), 0.0);
 }
 
+/// Fractured glass pulled apart at zero pressure (the tension cut-off at D = 1) takes no
+/// work, so its temperature record stays where fracture left it: the record subtracts the
+/// elastic energy of the tension actually carried (none), not the cold curve's tensile
+/// energy `K1(ln(1+μ) − μ/(1+μ))/ρ0` of an expansion nothing resists (with that, this path
+/// ends thousands of kelvin below zero; the Horz case C projectile zones reached −7e8 K).
+#[test]
+fn fractured_glass_expanding_at_zero_pressure_keeps_its_temperature_record() {
+    let g = glass();
+    let d = Sym2::new(1e5, 0.0, 0.0, 0.0);
+    let mut st = g.reference_state();
+    while !st.failed {
+        st = g.update(&st, &inc(&st, d, 0.0, 1e-9)).unwrap();
+    }
+    // stretch on to a third of the density
+    let t_frac = st.temperature;
+    let e_frac = st.energy;
+    while st.density > g.rho0 / 3.0 {
+        st = g.update(&st, &inc(&st, d, 0.0, 1e-7)).unwrap();
+        assert_eq!(st.pressure, 0.0);
+    }
+    assert_eq!(
+        st.energy, e_frac,
+        "no work at zero pressure and zero deviator"
+    );
+    assert!(
+        (st.temperature - t_frac).abs() <= 1e-9 * t_frac,
+        "{} vs {t_frac}",
+        st.temperature
+    );
+    assert!(st.temperature > 0.0);
+}
+
 #[test]
 fn failure_strain_floor_option_at_the_tension_cutoff() {
     // At P* = −T* (cutoff active) the intact strength is 0: any shear is plastic.
