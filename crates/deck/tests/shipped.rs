@@ -273,7 +273,7 @@ fn bench_al1100_fixture_equals_the_shipped_file() {
 }
 
 #[test]
-fn failed_voids_option_is_frozen_by_default_gap_on_request_and_checked() {
+fn failed_voids_option_is_gap_in_the_shipped_file_frozen_by_default_and_checked() {
     use material::damage::FailedVoids;
     let path = root().join("data/materials/al1100.toml");
     let text = std::fs::read_to_string(&path).unwrap();
@@ -284,12 +284,13 @@ fn failed_voids_option_is_frozen_by_default_gap_on_request_and_checked() {
         };
         a.damage.unwrap().failed_voids
     };
-    assert_eq!(failed_voids(&text), FailedVoids::Frozen);
-    let anchor = "threshold_factor = \"two_thirds\"";
-    assert!(text.contains(anchor));
-    let gap = text.replace(anchor, &format!("{anchor}\nfailed_voids = \"gap\""));
-    assert_eq!(failed_voids(&gap), FailedVoids::Gap);
-    let bad = text.replace(anchor, &format!("{anchor}\nfailed_voids = \"open\""));
+    assert_eq!(failed_voids(&text), FailedVoids::Gap);
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("failed_voids = \"gap\""))
+        .expect("the shipped file names its choice");
+    assert_eq!(failed_voids(&text.replace(line, "")), FailedVoids::Frozen);
+    let bad = text.replace(line, "failed_voids = \"open\"");
     let e = deck::parse_material(&bad, Path::new("al1100.toml"))
         .unwrap_err()
         .to_string();

@@ -47,15 +47,13 @@ use crate::vec2::Vec2;
 pub enum Limiter {
     /// Full viscosity on every compressing edge (ψ = 0).
     None,
-    /// Christensen-type ψ from the neighbouring edges' velocity gradients; in the tensor
-    /// viscosity it removes the fraction ψ of the edge's *longitudinal* velocity jump only,
-    /// the shear along the edge keeps its viscosity ([`limited_edge_jump`]). Used by the gas
-    /// verification problems (Noh, Sedov, Saltzman: it keeps r–z Noh's axis column from
-    /// shearing and inverting at n = 100, theory.md §5); not the default, because Horz case C
-    /// with the Chapter 4 model at 8 zones per radius runs away with it (theory.md §5).
+    /// Christensen-type ψ from the neighbouring edges' velocity gradients (default); in the
+    /// tensor viscosity it removes the fraction ψ of the edge's *longitudinal* velocity jump
+    /// only, the shear along the edge keeps its viscosity ([`limited_edge_jump`]; it keeps
+    /// r–z Noh's axis column from shearing and inverting at n = 100, theory.md §5).
     Christensen,
     /// The same ψ, scaling the tensor viscosity's whole edge jump (shear included) by
-    /// `1 − ψ` (default; the form of sessions 1–3; with it the r–z Noh axis column shears and
+    /// `1 − ψ` (the form of sessions 1–3; with it the r–z Noh axis column shears and
     /// inverts at n = 100, theory.md §5). The edge viscosity is longitudinal, so for it the
     /// two forms are the same.
     ChristensenWholeJump,
@@ -91,7 +89,7 @@ impl Default for ViscosityParams {
             linear: 0.1,
             quadratic: 1.0,
             gamma: 5.0 / 3.0,
-            limiter: Limiter::ChristensenWholeJump,
+            limiter: Limiter::Christensen,
             model: ViscosityModel::Tensor,
         }
     }

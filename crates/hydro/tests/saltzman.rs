@@ -101,7 +101,7 @@ fn problem(nx: usize, ny: usize, t_end: f64) -> Problem {
         dt_init: 1e-5,
         ..Controls::default()
     };
-    // the longitudinal-only limiter (not the default; README.md gives both forms' figures)
+    // the longitudinal-only limiter (the default, stated; README.md gives both forms' figures)
     p.viscosity.limiter = Limiter::Christensen;
     p
 }

@@ -150,7 +150,7 @@ fn viscosity_limiter_choices_map_to_the_hydro_limiters() {
     use hydro::Limiter;
     assert_eq!(
         parse(SMALL, &[]).unwrap().problem.viscosity.limiter,
-        Limiter::ChristensenWholeJump
+        Limiter::Christensen
     );
     for (word, limiter) in [
         ("christensen", Limiter::Christensen),

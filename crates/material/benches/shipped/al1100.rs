@@ -76,7 +76,7 @@ fn al1100_shipped() -> material::metal::Metal {
             q_wall: 0.1,
             growth: GrowthModel::Viscous,
             threshold_factor: ThresholdFactor::TwoThirds,
-            failed_voids: material::damage::FailedVoids::Frozen,
+            failed_voids: material::damage::FailedVoids::Gap,
         }),
     }
 }
