@@ -258,10 +258,12 @@ impl Metal {
         // a failed point's voids follow the density as `update` moves them (step 4): the
         // predictor must not see a frozen ξ, under which a gap at its zero-pressure matrix
         // density would answer any compression with the matrix's full stiffness
-        let gap = self
-            .damage
-            .is_some_and(|d| d.failed_voids == FailedVoids::Gap);
-        let xi = if state.failed && gap {
+        // (`failed` first: the option is looked up only for failed points)
+        let xi = if state.failed
+            && self
+                .damage
+                .is_some_and(|d| d.failed_voids == FailedVoids::Gap)
+        {
             (1.0 - density / self.gap_matrix_density(energy)).clamp(0.0, XI_GAP_MAX)
         } else {
             xi
