@@ -33,6 +33,7 @@
 //! status 0; a signal: non-zero) writes the restart, a last dump, `zones_final.csv` and a
 //! summary with `"status": "stopped"` / `"interrupted"`.
 
+mod balance;
 mod failure;
 mod frame;
 mod inject;
@@ -266,25 +267,22 @@ impl Writers {
         Ok(())
     }
 
-    /// Write a history row and return the energies in it.
+    /// Write a history row (with the energy books `e` of the current state) and return the
+    /// energies in it.
     fn history_row(
         &mut self,
         books: &Books,
         sim: &Simulation,
+        e: &balance::Books,
         dt: f64,
         reason: &str,
         zone: i64,
     ) -> anyhow::Result<(f64, f64, f64, f64)> {
-        let tot = frame::totals(sim);
-        let (k, i, b) = (tot.kinetic, tot.internal, sim.boundary_work());
-        let m = tot.momentum;
+        let (k, i, b) = (e.kinetic, e.internal, e.boundary_work);
+        let m = e.momentum;
         // The books of contact and erosion: the drift is that of
         // `internal + kinetic + eroded − boundary work − contact work` (EnergyReport::balance).
-        let er = sim.erosion_report();
-        let cw = sim.contact_report().map_or(0.0, |r| r.work);
-        // "total" as the drift sees it: what the live state holds plus what erosion took
-        // away, less the contact work (so the drift is `t − e0 − b` as before).
-        let t = k + i + er.internal + er.kinetic - cw;
+        let t = e.total();
         self.history.write_record(&[
             CsvValue::Num(sim.time()),
             CsvValue::Int(sim.cycle() as i64),
@@ -298,10 +296,10 @@ impl Writers {
             CsvValue::Num(t - books.e0 - b),
             CsvValue::Num(m.x),
             CsvValue::Num(m.y),
-            CsvValue::Num(cw),
-            CsvValue::Num(er.mass),
-            CsvValue::Num(er.internal),
-            CsvValue::Num(er.kinetic),
+            CsvValue::Num(e.contact_work),
+            CsvValue::Num(e.eroded_mass),
+            CsvValue::Num(e.eroded_internal),
+            CsvValue::Num(e.eroded_kinetic),
         ])?;
         Ok((k, i, t, b))
     }
@@ -354,8 +352,13 @@ struct Extras {
     peaks: peaks::Peaks,
 }
 
-/// After a completed cycle: step statistics, warnings, tracers, peaks, history row, dumps,
-/// periodic restarts.
+/// Whether the cycle just completed writes a history row.
+fn history_due(deck: &RunDeck, sim: &Simulation, info: &StepInfo) -> bool {
+    info.cycle.is_multiple_of(deck.history_every) || sim.done()
+}
+
+/// After a completed cycle: step statistics, warnings, tracers, peaks, history row (from the
+/// energy books `e`, computed when a row is due), dumps, periodic restarts.
 fn after_cycle(
     c: &Ctx,
     w: &mut Writers,
@@ -363,6 +366,7 @@ fn after_cycle(
     ex: &mut Extras,
     sim: &Simulation,
     info: &StepInfo,
+    e: Option<balance::Books>,
 ) -> anyhow::Result<()> {
     let deck = c.deck;
     dt_add(books, info.dt, info.limit.reason);
@@ -374,9 +378,17 @@ fn after_cycle(
     if ex.stops.contains(&sim.time()) || sim.done() {
         ex.peaks.sample(sim, ex.n_bodies);
     }
-    if info.cycle.is_multiple_of(deck.history_every) || sim.done() {
+    if history_due(deck, sim, info) {
         let zone = info.limit.zone.map_or(-1, i64::from);
-        books.last_e = w.history_row(books, sim, info.dt, reason_name(info.limit.reason), zone)?;
+        let e = e.unwrap_or_else(|| balance::Books::of(sim));
+        books.last_e = w.history_row(
+            books,
+            sim,
+            &e,
+            info.dt,
+            reason_name(info.limit.reason),
+            zone,
+        )?;
     }
     if books.next_dump < deck.dump_times.len() && sim.time() >= deck.dump_times[books.next_dump] {
         while books.next_dump < deck.dump_times.len()
@@ -444,9 +456,9 @@ fn run(c: &Ctx, resume: Option<RunRestart>) -> anyhow::Result<()> {
     };
     let mut w = Writers { dir, pvd, history };
     if fresh {
-        let t = frame::totals(&sim);
-        books.e0 = t.internal + t.kinetic;
-        books.last_e = w.history_row(&books, &sim, 0.0, "initial", -1)?;
+        let e = balance::Books::of(&sim);
+        books.e0 = e.internal + e.kinetic;
+        books.last_e = w.history_row(&books, &sim, &e, 0.0, "initial", -1)?;
         w.dump(&mut books, &sim, &Frame::of(&sim), &deck.fields)?;
     }
     log::setup(c.mode, deck, out, c.n_threads);
@@ -525,6 +537,20 @@ fn run(c: &Ctx, resume: Option<RunRestart>) -> anyhow::Result<()> {
         // A value the cycle only carries may have become NaN/inf: stop before it is used
         // or written.
         let res = res.and_then(|i| sim.check_finite().map_or(Ok(i), Err));
+        // The energy books of the new state, for the balance check (every cycle) and the
+        // history row (when one is due); a cycle that breaks `run.energy_error_max` fails.
+        let mut energy = None;
+        let res = res.and_then(|i| {
+            if deck.energy_error_max.is_none() && !history_due(deck, &sim, &i) {
+                return Ok(i);
+            }
+            let e = balance::Books::of(&sim);
+            energy = Some(e);
+            match deck.energy_error_max {
+                Some(limit) => balance::check(&sim, &snap, &e, books.e0, limit).map(|()| i),
+                None => Ok(i),
+            }
+        });
         let info = match res {
             Ok(i) => i,
             Err(e) => {
@@ -532,7 +558,7 @@ fn run(c: &Ctx, resume: Option<RunRestart>) -> anyhow::Result<()> {
                 break;
             }
         };
-        after_cycle(c, &mut w, &mut books, &mut ex, &sim, &info)?;
+        after_cycle(c, &mut w, &mut books, &mut ex, &sim, &info, energy)?;
         if ex.warnings.has_pending() {
             progress.suspend(|| ex.warnings.print_pending());
         }
@@ -577,11 +603,7 @@ fn finish(
     let (k, i, t, b) = books.last_e;
     let e0 = books.e0;
     let drift = t - e0 - b;
-    let scale = if e0.abs() > 0.0 {
-        e0.abs()
-    } else {
-        t.abs().max(f64::MIN_POSITIVE)
-    };
+    let scale = balance::scale(e0, t);
     let zones = deck.zones();
     let cycles = last.map_or(sim.cycle(), |l| l.0);
     let wall = c.started.elapsed().as_secs_f64();

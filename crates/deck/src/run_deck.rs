@@ -7,7 +7,8 @@
 //! geometry = "planar"                            # "planar" | "rz" (x = r, y = z)
 //! t_end = "0.2 s"
 //! cfl = 0.6                                      # optional: cfl_volume, dt_init, dt_max,
-//! dt_init = "1e-4 s"                             #   dt_floor (stop below it), dt_growth
+//! dt_init = "1e-4 s"                             #   dt_floor (stop below it), dt_growth,
+//!                                                #   energy_error_max (stop beyond it; 0.2)
 //! dump_interval = "0.05 s"                       # or dump_times = ["0.1 s", …]; optional
 //! threads = 2                                    # optional (spall run --threads wins)
 //! restart_interval = "5 us"                      # optional: OUT/restart.spall this often,
@@ -206,6 +207,10 @@ pub struct RunDeck {
     pub restart_interval: Option<f64>,
     /// `run.restart_every_cycles`: a restart file every this many cycles.
     pub restart_every_cycles: Option<u64>,
+    /// `run.energy_error_max` (–): a cycle after which |energy drift| / |initial total|
+    /// exceeds it stops the run as failed; `None` (`0` or `"off"`): no check. Default
+    /// [`DEFAULT_ENERGY_ERROR_MAX`].
+    pub energy_error_max: Option<f64>,
     /// The `--set` arguments applied, as given.
     pub overrides: Vec<String>,
     /// The `[resolution]` table, if any.
@@ -213,6 +218,12 @@ pub struct RunDeck {
     places: Vec<(String, Place)>,
     generators: Vec<Place>,
 }
+
+/// The default `run.energy_error_max`: 0.2. The drift of every shipped deck stays well
+/// below it during the whole run (largest: r–z Sedov, 7.1 % at its end; the Horz cases
+/// ≤ 0.4 %), while a run that runs away passes it in the first cycle of the runaway
+/// (docs/run-decks.md, "A failing run").
+pub const DEFAULT_ENERGY_ERROR_MAX: f64 = 0.2;
 
 /// Most dumps a deck may ask for.
 pub const MAX_DUMPS: usize = 100_000;
@@ -278,6 +289,7 @@ pub fn parse_run_deck(text: &str, path: &Path, sets: &[String]) -> Result<RunDec
             "threads",
             "restart_interval",
             "restart_every_cycles",
+            "energy_error_max",
         ],
     )?;
     let (geometry, gloc) = run.choice("geometry", &["planar", "rz"])?;
@@ -337,6 +349,7 @@ pub fn parse_run_deck(text: &str, path: &Path, sets: &[String]) -> Result<RunDec
     };
     let restart_every_cycles =
         count(&mut run, "restart_every_cycles", 1, 1 << 40)?.map(|n| n as u64);
+    let energy_error_max = read_energy_error_max(&mut run)?;
     run.finish()?;
     controls
         .validate()
@@ -639,6 +652,7 @@ pub fn parse_run_deck(text: &str, path: &Path, sets: &[String]) -> Result<RunDec
         measure,
         restart_interval,
         restart_every_cycles,
+        energy_error_max,
         overrides: sets.to_vec(),
         resolution,
         places,
@@ -650,6 +664,36 @@ pub fn parse_run_deck(text: &str, path: &Path, sets: &[String]) -> Result<RunDec
     }
     deck.places.shrink_to_fit();
     Ok(deck)
+}
+
+/// `run.energy_error_max`: a number ≥ 0 (a fraction; `0` turns the check off) or `"off"`;
+/// absent: [`DEFAULT_ENERGY_ERROR_MAX`].
+fn read_energy_error_max(run: &mut Reader) -> Result<Option<f64>, DeckError> {
+    const KEY: &str = "energy_error_max";
+    let off = matches!(
+        run.table.get(KEY).map(|e| &e.node.val),
+        Some(Val::Str(s)) if s == "off"
+    );
+    if off {
+        run.allow(KEY);
+        return Ok(None);
+    }
+    let q = run.opt_quantity(KEY, Dimensionless).map_err(|mut e| {
+        e.reason.push_str(" (or \"off\": no check)");
+        e
+    })?;
+    match q {
+        None => Ok(Some(DEFAULT_ENERGY_ERROR_MAX)),
+        Some(q) if q.value == 0.0 => Ok(None),
+        Some(q) if q.value > 0.0 && q.value.is_finite() => Ok(Some(q.value)),
+        Some(q) => Err(q.loc.err(
+            run.dotted(KEY),
+            format!(
+                "must be a finite fraction >= 0 (0 or \"off\": no check), got {}",
+                q.value
+            ),
+        )),
+    }
 }
 
 fn info(db: &body::DeckBody, name: &str, init: InitState, place: Place) -> BodyInfo {

@@ -15,6 +15,32 @@ pub enum ZoneFault {
     NonFinite { quantity: &'static str, value: f64 },
     #[error("material: {0}")]
     Material(MaterialError),
+    /// The energy balance of the whole problem broke its bound in this cycle (checked by
+    /// the run loop, e.g. `spall run`'s `run.energy_error_max`); the zone named is the one
+    /// whose energy changed most in the cycle.
+    #[error("{0}")]
+    EnergyBalance(Box<EnergyFault>),
+}
+
+/// The energy balance broke its bound ([`ZoneFault::EnergyBalance`]): the figures, and the
+/// zone whose energy `m e + Σ_corners ½ m_c u²` changed most in the cycle.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("energy balance error {rel:.3e} (drift {drift:.6e} J against {scale:.6e} J) exceeds the limit {limit:.3e}; this zone's energy changed most in the cycle: {delta:+.3e} J (density {density:.6e} kg/m^3{eroded})")]
+pub struct EnergyFault {
+    /// |drift| / scale (–).
+    pub rel: f64,
+    /// The bound it exceeded (–).
+    pub limit: f64,
+    /// `internal + kinetic + eroded − boundary work − contact work − initial total` (J).
+    pub drift: f64,
+    /// The scale of `rel` (J): |initial total|, else |total now|.
+    pub scale: f64,
+    /// The zone's energy change over the cycle (J).
+    pub delta: f64,
+    /// Its density after the cycle (kg/m³).
+    pub density: f64,
+    /// `", eroded in this cycle"` or empty.
+    pub eroded: &'static str,
 }
 
 /// What went wrong at one point during a cycle.
@@ -98,6 +124,16 @@ pub enum HydroError {
         floor: f64,
         limit: DtLimit,
         place: String,
+    },
+    /// The energy balance broke its bound in a cycle in which no zone was live.
+    #[error("cycle {cycle}, t = {time:.6e} s: energy balance error {rel:.3e} (drift {drift:.6e} J against {scale:.6e} J) exceeds the limit {limit:.3e} (no live zone)")]
+    EnergyBalance {
+        cycle: u64,
+        time: f64,
+        rel: f64,
+        limit: f64,
+        drift: f64,
+        scale: f64,
     },
     #[error("the run has already reached its end time {t_end:.6e} s")]
     Finished { t_end: f64 },

@@ -44,7 +44,7 @@ pub use boundary::Boundary;
 pub use checkpoint::{Checkpoint, CheckpointError};
 pub use contact::{ContactParams, ContactReport, RigidWall};
 pub use erosion::{ErodedMass, ErosionCause, ErosionParams, ErosionReport};
-pub use error::{HydroError, PointFault, SetupError, ZoneFault};
+pub use error::{EnergyFault, HydroError, PointFault, SetupError, ZoneFault};
 pub use hourglass::HourglassParams;
 pub use measure::{measure_impact, ImpactMeasures, MeasureParams};
 pub use mesh::{Mesh, MeshError, MeshQuality};

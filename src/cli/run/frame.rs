@@ -44,6 +44,8 @@ pub struct Snapshot {
     u: Vec<Vec2>,
     state: Vec<MaterialState>,
     q: Vec<f64>,
+    /// Per zone: live (not eroded).
+    live: Vec<bool>,
 }
 
 impl Snapshot {
@@ -55,6 +57,14 @@ impl Snapshot {
         self.u.clone_from(&sim.points().u);
         self.state.clone_from(&sim.zones().state);
         self.q.clone_from(&sim.zones().q);
+        let nz = sim.mesh().n_zones();
+        self.live.clear();
+        self.live.extend((0..nz).map(|z| sim.zone_live(z)));
+    }
+
+    /// Whether zone `z` was live in this state.
+    pub fn live(&self, z: usize) -> bool {
+        self.live.get(z).copied().unwrap_or(false)
     }
 
     pub fn frame(&self) -> Frame<'_> {

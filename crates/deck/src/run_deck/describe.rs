@@ -221,6 +221,18 @@ impl RunDeck {
         }
         line(&mut o, "dt_floor", c.dt_min, "s", d.dt_min);
         line(&mut o, "dt_growth", c.dt_growth, "", d.dt_growth);
+        match self.energy_error_max {
+            Some(e) => line(
+                &mut o,
+                "energy_error_max",
+                e,
+                "",
+                super::DEFAULT_ENERGY_ERROR_MAX,
+            ),
+            None => {
+                let _ = writeln!(o, "  energy_error_max = off (no energy-balance check)");
+            }
+        }
         if self.dump_times.is_empty() {
             let _ = writeln!(o, "  dumps = initial and final only (default)");
         } else {

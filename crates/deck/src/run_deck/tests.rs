@@ -146,6 +146,51 @@ fn noh_decks_move_inward_radially_with_axis_and_symmetry_conditions() {
 }
 
 #[test]
+fn energy_error_max_defaults_to_0_2_and_0_or_off_turn_it_off() {
+    use super::DEFAULT_ENERGY_ERROR_MAX;
+    assert_eq!(DEFAULT_ENERGY_ERROR_MAX, 0.2);
+    assert_eq!(
+        parse(SMALL, &[]).unwrap().energy_error_max,
+        Some(DEFAULT_ENERGY_ERROR_MAX)
+    );
+    for (v, want) in [
+        ("0.05", Some(0.05)),
+        ("1e3", Some(1e3)),
+        ("0", None),
+        ("off", None),
+        ("\"off\"", None),
+    ] {
+        let set = format!("run.energy_error_max={v}");
+        let d = parse(SMALL, &[set.as_str()]).unwrap();
+        assert_eq!(d.energy_error_max, want, "{v}");
+        let text = d.describe();
+        let shown = match want {
+            Some(_) => format!("energy_error_max = {}", super::describe::num(want.unwrap())),
+            None => "energy_error_max = off".to_string(),
+        };
+        assert!(text.contains(&shown), "{v}: {text}");
+    }
+    // Refused, at the key, with the reason: negative, a unit, a word that is not `off`.
+    for (v, why) in [
+        (
+            "-0.1",
+            "must be a finite fraction >= 0 (0 or \"off\": no check), got -0.1",
+        ),
+        (
+            "5J",
+            "expected a dimensionless number, got J (or \"off\": no check)",
+        ),
+        ("of", "(or \"off\": no check)"),
+        ("true", "(or \"off\": no check)"),
+    ] {
+        let set = format!("run.energy_error_max={v}");
+        let e = parse(SMALL, &[set.as_str()]).unwrap_err().to_string();
+        assert!(e.contains("key `run.energy_error_max`"), "{v}: {e}");
+        assert!(e.contains(why), "{v}: {e}");
+    }
+}
+
+#[test]
 fn viscosity_limiter_choices_map_to_the_hydro_limiters() {
     use hydro::Limiter;
     assert_eq!(
