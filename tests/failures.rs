@@ -7,6 +7,13 @@
 //! A NaN put (by the test hook `SPALL_TEST_INJECT_NAN`) into a quantity the cycle only carries
 //! — a stress component, the void fraction, the temperature — is caught by the scan at the
 //! end of that cycle, named, and the state before it written.
+//! A run that runs away — too large a step (Courant number 1, the volume limit off) in the
+//! small r–z Sedov problem — is stopped by the energy-balance check (`run.energy_error_max`)
+//! at the first cycle whose drift exceeds the bound, found independently in the history of
+//! the same deck with the check off, naming the cycle, time, zone, body, material and
+//! position, with the state before that cycle written; `"off"` lets it go on. With
+//! `SPALL_SLOW=1` the runaway seen in Horz C (Chapter 4 model, frozen failed voids) is
+//! stopped before its time step collapses.
 //! `spall point` on a path that produces a non-finite value or a material error stops with
 //! the step, time and quantity, writes the rows it has, and exits non-zero.
 
@@ -303,5 +310,195 @@ fn a_nan_in_a_carried_quantity_is_caught_by_the_scan_at_the_end_of_its_cycle() {
         for d in [dir, stop] {
             let _ = std::fs::remove_dir_all(d);
         }
+    }
+}
+
+/// The small r–z Sedov problem with too large a step: Courant number 1, the volume-change
+/// limit at 1 and a step allowed to double every cycle. Its energy error grows by ×2–10 per
+/// cycle from the first cycles on, until a zone inverts.
+fn runaway_sets() -> Vec<&'static str> {
+    // (Without the dumps, whose times would cap the step.)
+    let mut sets: Vec<&str> = SEDOV_SMALL
+        .iter()
+        .copied()
+        .filter(|s| !s.starts_with("run.dump_interval"))
+        .collect();
+    sets.extend(["run.cfl=1", "run.cfl_volume=1", "run.dt_growth=2"]);
+    sets
+}
+
+/// `(cycle, |drift| / |total₀|)` of every row of a history.
+fn relative_drifts(dir: &Path) -> Vec<(u64, f64)> {
+    let h = String::from_utf8(read(&dir.join("history.csv"))).unwrap();
+    let mut lines = h.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    let (c_cycle, c_total, c_drift) = (col("cycle"), col("total_J"), col("energy_drift_J"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| {
+            l.split(',')
+                .map(|x| x.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    let e0 = rows[0][c_total];
+    assert!(e0 > 0.0);
+    rows.iter()
+        .map(|r| (r[c_cycle] as u64, (r[c_drift] / e0).abs()))
+        .collect()
+}
+
+/// The energy check stops the run after cycle `k`; the message and the files say so.
+fn check_energy_stop(name: &str, sets: &[&str], k: u64, rel: f64, limit: &str) -> String {
+    let dir = tmp(&format!("fail-energy-{name}"));
+    let msg = failed(&run_deck(&sedov_deck(), &dir, sets, &[]));
+    for m in [
+        &format!("cycle {k},"),
+        "zone ",
+        " at (",
+        "energy balance error",
+        &format!("{rel:.3e}"),
+        &format!("exceeds the limit {limit}"),
+        "this zone's energy changed most in the cycle",
+        "density ",
+        "material `ideal_gas` (model ideal_gas)",
+        "run.energy_error_max",
+        &format!("the last good state (cycle {}", k - 1),
+    ] {
+        assert!(msg.contains(m), "`{m}` missing from: {msg}");
+    }
+    // The body: the gas or its source region, each the ideal gas.
+    assert!(
+        msg.contains("(body 0 `gas`)") || msg.contains("(body 1 `source`)"),
+        "{msg}"
+    );
+    let (c, t) = cycle_time(&msg);
+    assert!(c == k && t > 0.0);
+    let s = summary(&dir);
+    assert_eq!(s["status"], "failed");
+    assert_eq!(s["cycles"].as_u64(), Some(k - 1));
+    assert!(msg.contains(s["error"].as_str().unwrap()));
+    // The energy of the last good state is within the bound (the summary's figure is that
+    // of its history row: this deck writes one every cycle).
+    let lim: f64 = limit.parse().unwrap();
+    assert!(s["energy_error_rel"].as_f64().unwrap() <= lim);
+    assert_no_non_finite(&dir);
+    // The last good state is that of the same deck stopped after cycle k − 1.
+    let stop = tmp(&format!("fail-energy-{name}-stop"));
+    let cs = (k - 1).to_string();
+    ok(&run_deck(
+        &sedov_deck(),
+        &stop,
+        sets,
+        &["--stop-at-cycle", &cs],
+    ));
+    assert!(
+        read(&dir.join("zones_final.csv")) == read(&stop.join("zones_final.csv")),
+        "the last good state differs from the state at cycle {}",
+        k - 1
+    );
+    let dumps = s["dumps"].as_array().unwrap();
+    assert_eq!(dumps.last().unwrap()["cycle"].as_u64(), Some(k - 1));
+    for d in [dir, stop] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+    msg
+}
+
+#[test]
+fn a_runaway_is_stopped_by_the_energy_check_at_the_first_cycle_beyond_the_bound() {
+    // The history of the deck with the check off: the drift of every cycle.
+    let mut off = runaway_sets();
+    off.push("run.energy_error_max=off");
+    let dir = tmp("fail-energy-off");
+    let o = run_deck(&sedov_deck(), &dir, &off, &[]);
+    let drifts = relative_drifts(&dir);
+    let s = summary(&dir);
+    // … it runs away (the error roughly doubles every cycle) until a zone inverts.
+    let msg = failed(&o);
+    assert!(msg.contains("inverted"), "{msg}");
+    assert!(!msg.contains("energy balance"), "{msg}");
+    let last = s["cycles"].as_u64().unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    for (limit, name) in [("2.000e-1", "default"), ("1.000e-2", "tight")] {
+        let lim: f64 = limit.parse().unwrap();
+        let (k, rel) = *drifts
+            .iter()
+            .find(|(_, r)| *r > lim)
+            .unwrap_or_else(|| panic!("no cycle beyond {lim}: {drifts:?}"));
+        assert!(k >= 2, "{drifts:?}");
+        // "off" let the run go on past that cycle.
+        assert!(
+            last >= k,
+            "the run without the check stopped at {last}, before {k}"
+        );
+        let mut sets = runaway_sets();
+        let set = format!("run.energy_error_max={lim}");
+        if name != "default" {
+            sets.push(&set);
+        }
+        check_energy_stop(name, &sets, k, rel, limit);
+    }
+    // The same deck with a sound step is not stopped by the default bound.
+    let dir = tmp("fail-energy-sound");
+    ok(&run_deck(&sedov_deck(), &dir, &SEDOV_SMALL, &[]));
+    let s = summary(&dir);
+    assert!(s["energy_error_rel"].as_f64().unwrap() < 0.2);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+/// SPALL_SLOW=1: the runaway of Horz et al. case C with the Chapter 4 target model and
+/// frozen failed voids (session 4; 8 zones per radius). Without the check its step collapses
+/// to below 10 ps within a few cycles while the time-step erosion keeps it going; with it,
+/// the run stops at the first cycle of the runaway, before the collapse.
+#[test]
+fn the_horz_c_chapter4_runaway_stops_before_its_step_collapses() {
+    if std::env::var("SPALL_SLOW").as_deref() != Ok("1") {
+        eprintln!("skipped: set SPALL_SLOW=1");
+        return;
+    }
+    let deck = root().join("problems/horz1995_c/deck.toml");
+    let frozen = r#"body.target.material={ file = "al1100", overrides = { "flow.rule" = "perzyna", "damage.growth" = "inertial", "thermal.temperature" = "energy_balance", "damage.failed_voids" = "frozen" } }"#;
+    let dir = tmp("fail-energy-horz");
+    let msg = failed(&run_deck(
+        &deck,
+        &dir,
+        &[frozen, "output.history_every=1"],
+        &[],
+    ));
+    for m in [
+        "(body 1 `target`)",
+        "energy balance error",
+        "material `al1100` (model metal)",
+    ] {
+        assert!(msg.contains(m), "`{m}` missing from: {msg}");
+    }
+    let (k, t) = cycle_time(&msg);
+    assert!(t > 0.9e-6 && t < 1.2e-6, "{msg}");
+    // The smallest step after the first 100 cycles (the run starts at dt_init = 10 ps).
+    let dt_min = |dir: &Path| {
+        let h = String::from_utf8(read(&dir.join("history.csv"))).unwrap();
+        h.lines()
+            .skip(101)
+            .map(|l| l.split(',').nth(2).unwrap().parse::<f64>().unwrap())
+            .fold(f64::INFINITY, f64::min)
+    };
+    let d = dt_min(&dir);
+    assert!(d > 1e-10, "the step collapsed before the stop: {d:e}");
+    // With the check off the same deck goes on, and its step collapses a few cycles later.
+    let off = tmp("fail-energy-horz-off");
+    let stop = (k + 10).to_string();
+    ok(&run_deck(
+        &deck,
+        &off,
+        &[frozen, "output.history_every=1", "run.energy_error_max=off"],
+        &["--stop-at-cycle", &stop],
+    ));
+    let d = dt_min(&off);
+    assert!(d < 1e-10, "{d:e}");
+    let drifts = relative_drifts(&off);
+    assert!(drifts.iter().any(|(_, r)| *r > 10.0), "{drifts:?}");
+    for d in [dir, off] {
+        let _ = std::fs::remove_dir_all(d);
     }
 }
