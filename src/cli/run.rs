@@ -25,10 +25,11 @@
 //!   files (byte for byte) as the run that never stopped.
 //!
 //! The deck is validated, and the hydro set up, before DIR is created: a refused deck writes
-//! nothing. A cycle that fails, or leaves a NaN or infinite value anywhere in the state
-//! (`Simulation::check_finite`), stops the run with the hydro's message (cycle, time, zone,
-//! body, position, the offending quantity) and the body's material ([`failure`]); the last
-//! good state is written as a dump and as `zones_final.csv`, the summary says
+//! nothing. A cycle that fails, leaves a NaN or infinite value anywhere in the state
+//! (`Simulation::check_finite`), or breaks the energy balance by more than
+//! `run.energy_error_max` ([`balance`]), stops the run with the hydro's message (cycle,
+//! time, zone, body, position, the offending quantity) and the body's material
+//! ([`failure`]); the last good state is written as a dump and as `zones_final.csv`, the summary says
 //! `"status": "failed"`, and the exit status is non-zero. A stop request (`--stop-at-cycle`:
 //! status 0; a signal: non-zero) writes the restart, a last dump, `zones_final.csv` and a
 //! summary with `"status": "stopped"` / `"interrupted"`.
