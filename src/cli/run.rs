@@ -29,10 +29,10 @@
 //! (`Simulation::check_finite`), or breaks the energy balance by more than
 //! `run.energy_error_max` ([`balance`]), stops the run with the hydro's message (cycle,
 //! time, zone, body, position, the offending quantity) and the body's material
-//! ([`failure`]); the last good state is written as a dump and as `zones_final.csv`, the summary says
-//! `"status": "failed"`, and the exit status is non-zero. A stop request (`--stop-at-cycle`:
-//! status 0; a signal: non-zero) writes the restart, a last dump, `zones_final.csv` and a
-//! summary with `"status": "stopped"` / `"interrupted"`.
+//! ([`failure`]); the last good state is written as a dump and as `zones_final.csv`, the
+//! summary says `"status": "failed"`, and the exit status is non-zero. A stop request
+//! (`--stop-at-cycle`: status 0; a signal: non-zero) writes the restart, a last dump,
+//! `zones_final.csv` and a summary with `"status": "stopped"` / `"interrupted"`.
 
 mod balance;
 mod failure;
@@ -425,6 +425,8 @@ fn run(c: &Ctx, resume: Option<RunRestart>) -> anyhow::Result<()> {
     let deck = c.deck;
     let out = c.out;
     let mut sim = deck.simulation().map_err(|e| anyhow::anyhow!("{e}"))?;
+    // From the initial state, also when resuming (so a resumed run checks as the first did).
+    let energy_floor = balance::scale_floor(&sim);
     let (mut books, history, saved_tracers) = match resume {
         None => (
             Books {
@@ -548,7 +550,9 @@ fn run(c: &Ctx, resume: Option<RunRestart>) -> anyhow::Result<()> {
             let e = balance::Books::of(&sim);
             energy = Some(e);
             match deck.energy_error_max {
-                Some(limit) => balance::check(&sim, &snap, &e, books.e0, limit).map(|()| i),
+                Some(limit) => {
+                    balance::check(&sim, &snap, &e, books.e0, limit, energy_floor).map(|()| i)
+                }
                 None => Ok(i),
             }
         });

@@ -5,8 +5,9 @@
 //! ([`frame::totals`]), the boundary work, the eroded energy and the contact work, so that
 //! the drift is `internal + kinetic + eroded − boundary work − contact work − initial total`
 //! (`hydro::EnergyReport::balance`). The check compares `|drift| / scale` — the scale of
-//! `summary.json`'s `energy_error_rel`: `|initial total|`, or `|total now|` when that is 0 —
-//! with the deck's bound after every cycle. A cycle that breaks it stops the run as failed
+//! `summary.json`'s `energy_error_rel`: `|initial total|`, or when that is 0 the larger of
+//! `|total now|` and `|boundary work|`, not below a floor ([`scale_floor`]) — with the deck's
+//! bound after every cycle. A cycle that breaks it stops the run as failed
 //! (`hydro::ZoneFault::EnergyBalance`), naming the zone whose energy `m e + Σ_k ½ m_k u_k²`
 //! (the zone's mass spread over its corners by corner volume, as the r–z kinetic energy) changed
 //! most in the cycle, from the copy of the state before the cycle the run keeps anyway
@@ -72,6 +73,30 @@ pub fn scale(e0: f64, total: f64) -> f64 {
     }
 }
 
+/// The fraction of `Σ_z m_z c_z²` of the initial state below which the check's scale does not
+/// go ([`scale_floor`]).
+pub const FLOOR_FRACTION: f64 = 1e-9;
+
+/// The smallest scale of the check: [`FLOOR_FRACTION`] × `Σ_z m_z c_z²` of `initial` (the
+/// state a deck sets up; c the sound speed). It matters only when the initial total is 0 —
+/// bodies at rest, perhaps driven by their boundaries —, where the scale `|total now|` of a
+/// state still at rest is round-off (10⁻³⁵ J), and `|drift| / |total|` of order 1 would stop
+/// a sound run; the floor is the energy of the whole mass moving at ~4.5·10⁻⁵ c.
+pub fn scale_floor(initial: &Simulation) -> f64 {
+    let z = initial.zones();
+    let e: f64 = z
+        .mass
+        .iter()
+        .zip(&z.state)
+        .map(|(m, s)| m * s.sound_speed * s.sound_speed)
+        .sum();
+    if e.is_finite() {
+        FLOOR_FRACTION * e
+    } else {
+        0.0
+    }
+}
+
 /// Energy of zone `z` in a state: `m e + (m/ΣV_k) Σ_k V_k ½ u_k²` (V_k the corner volumes,
 /// per radian in r–z; corner areas in planar).
 fn zone_energy(sim: &Simulation, f: &Frame<'_>, z: usize, rz: bool) -> f64 {
@@ -109,16 +134,23 @@ fn most_changed(sim: &Simulation, before: &Snapshot) -> Option<(usize, f64)> {
     best
 }
 
-/// The check after a completed cycle: `Err` when `|drift| / scale > limit`.
+/// The check after a completed cycle: `Err` when `|drift| / scale > limit`, the scale that
+/// of [`scale`], and when the initial total is 0 the larger of it and the boundary work, but
+/// at least `floor` ([`scale_floor`]).
 pub fn check(
     sim: &Simulation,
     before: &Snapshot,
     books: &Books,
     e0: f64,
     limit: f64,
+    floor: f64,
 ) -> Result<(), HydroError> {
     let drift = books.drift(e0);
-    let scale = scale(e0, books.total());
+    let mut scale = scale(e0, books.total());
+    if e0 == 0.0 {
+        scale = scale.max(books.boundary_work.abs());
+    }
+    let scale = scale.max(floor);
     let rel = (drift / scale).abs();
     // (A NaN drift cannot reach here: `check_finite` has passed.)
     if rel <= limit {
@@ -159,4 +191,64 @@ pub fn check(
             },
         })),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Bodies at rest (initial total 0): the total after some cycles is round-off, so that
+    /// `|drift| / |total|` is of order 1 — the floor keeps the check from reading it as an
+    /// error, while a drift of a fraction `limit` of the floor still fails it.
+    #[test]
+    fn bodies_at_rest_pass_the_check_thanks_to_the_floor() {
+        let deck = r#"
+[run]
+geometry = "rz"
+t_end = "50 us"
+[[body]]
+name = "target"
+material = "al1100"
+generator = { kind = "block", nx = 4, ny = 2, x = [0, "4 mm"], y = ["-2 mm", 0] }
+[[boundary]]
+tags = ["target.x_lo"]
+kind = "symmetry_axis"
+"#;
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let d = deck::run_deck::parse_run_deck(deck, &root.join("t.toml"), &[]).unwrap();
+        let mut sim = d.simulation().unwrap();
+        let floor = scale_floor(&sim);
+        // Σ m c² of the plate, per radian: ρ c² · ½ r² h.
+        let (rho, c) = (sim.zone_density(0), sim.zones().state[0].sound_speed);
+        let want = FLOOR_FRACTION * rho * c * c * 0.5 * 4e-3f64.powi(2) * 2e-3;
+        assert!((floor - want).abs() < 1e-12 * want, "{floor} vs {want}");
+        let e0 = Books::of(&sim).total();
+        assert_eq!(e0, 0.0);
+        let mut snap = Snapshot::default();
+        let mut seen_noise = false;
+        for _ in 0..50 {
+            snap.save(&sim);
+            sim.step().unwrap();
+            let b = Books::of(&sim);
+            seen_noise |= b.total() != 0.0;
+            assert!(b.total().abs() < 1e-6 * floor);
+            check(&sim, &snap, &b, e0, 0.2, floor).unwrap();
+            // Without the floor the same state fails whenever its total is not exactly 0.
+            if b.total() != 0.0 {
+                assert!(check(&sim, &snap, &b, e0, 0.2, 0.0).is_err());
+            }
+        }
+        assert!(
+            seen_noise,
+            "the total stayed exactly 0: the test shows nothing"
+        );
+        // A drift of 0.3 floor (planted in the books) fails at limit 0.2, naming a zone.
+        let mut b = Books::of(&sim);
+        b.internal += 0.3 * floor;
+        let e = check(&sim, &snap, &b, e0, 0.2, floor).unwrap_err();
+        assert!(
+            e.to_string().contains("energy balance error 3.000e-1"),
+            "{e}"
+        );
+    }
 }
