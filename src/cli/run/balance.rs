@@ -5,13 +5,13 @@
 //! ([`frame::totals`]), the boundary work, the eroded energy and the contact work, so that
 //! the drift is `internal + kinetic + eroded − boundary work − contact work − initial total`
 //! (`hydro::EnergyReport::balance`). The check compares `|drift| / scale` — the scale of
-//! `summary.json`'s `energy_error_rel`: `|initial total|`, or when that is 0 the larger of
-//! `|total now|` and `|boundary work|`, not below a floor ([`scale_floor`]) — with the deck's
-//! bound after every cycle. A cycle that breaks it stops the run as failed
+//! `summary.json`'s `energy_error_rel`, `|initial total|`; when that is 0, the larger of
+//! `|total now|` (the summary's) and `|boundary work|`, not below a floor ([`scale_floor`])
+//! — with the deck's bound after every cycle. A cycle that breaks it stops the run as failed
 //! (`hydro::ZoneFault::EnergyBalance`), naming the zone whose energy `m e + Σ_k ½ m_k u_k²`
-//! (the zone's mass spread over its corners by corner volume, as the r–z kinetic energy) changed
-//! most in the cycle, from the copy of the state before the cycle the run keeps anyway
-//! ([`Snapshot`]). Cost: one pass over the zones (and points) per cycle, which a history row
+//! (the zone's mass spread over its corners by corner volume, as the r–z kinetic energy)
+//! changed most in the cycle, from the copy of the state before the cycle the run keeps
+//! anyway ([`Snapshot`]). Cost: one pass over the zones (and points) per cycle, which a history row
 //! every cycle (the default `history_every = 1`) already makes; the culprit is looked for only
 //! when the check fails.
 
