@@ -20,8 +20,8 @@
 //! result does not depend on the number of threads, bit for bit. The zone loops run in
 //! chunks of 256 zones, from a copy compiled for AVX2 where the CPU has it
 //! (`simd.rs`; the same bits as the baseline copy). Phases 1–2 take the zones four at a
-//! time where they can (`predict_block`: four live zones without strength, the tensor
-//! viscosity, no fault), one zone per lane of `lanes.rs`'s struct-of-arrays values, each
+//! time where they can (`predict_block`: four live zones, all four with strength or none, the
+//! tensor viscosity, no fault), one zone per lane of `lanes.rs`'s struct-of-arrays values, each
 //! lane doing the scalar `predict_zone`'s operations in the same order (the same bits);
 //! any other zone, and every zone of a block that faults, goes through `predict_zone`.
 
@@ -38,7 +38,10 @@ use crate::lanes::{F4, V4};
 use crate::mesh::{PointCorners, NONE};
 use crate::problem::Geometry;
 use crate::simulation::{BodyRt, Predicted, Simulation, StepInfo};
-use crate::stress::{add_stress_forces, compute_velocity_gradient, predict_half_step_deviator};
+use crate::stress::{
+    add_stress_forces, add_stress_forces4, compute_velocity_gradient, predict_half_step_deviator,
+    predict_half_step_deviator4, S4,
+};
 use crate::timestep::{choose_dt, compute_zone_dt, fit_to_stop, Controls, DtCandidate, DtReason};
 use crate::vec2::Vec2;
 use crate::viscosity::{add_edge_viscosity, FarPoints, FarTables, ViscosityModel, ViscosityParams};
@@ -190,9 +193,9 @@ fn far_points(c: &PredictCtx, z: usize, k: usize) -> FarPoints {
 
 /// [`predict_zone`] for the four zones `z0..z0 + 4` at once, one per lane
 /// ([`crate::lanes`]), the same operations in the same order in each lane (so the same
-/// bits). Only for the common case: four live zones without strength (`strength`: whether
-/// any body has it), the tensor viscosity,
-/// and no fault; returns false (and writes nothing) otherwise, and the caller runs
+/// bits). Only for the common case: four live zones of bodies all with strength or all
+/// without (`strength`: whether any body has it; the strength kernels are the four-lane
+/// ones of [`crate::stress`]), the tensor viscosity, and no fault; returns false (and writes nothing) otherwise, and the caller runs
 /// [`predict_zone`] on each zone instead, which also reports the fault.
 #[inline(always)]
 fn predict_block<const RZ: bool>(
@@ -206,7 +209,11 @@ fn predict_block<const RZ: bool>(
     if !erosion.live[z0..z0 + 4].iter().all(|&l| l) {
         return false;
     }
-    if strength && (z0..z0 + 4).any(|z| c.bodies[c.zbody[z] as usize].strength) {
+    // Whether the block's zones have strength: all four or none (a block across the
+    // boundary of a body with strength and one without goes zone by zone).
+    let with_strength = strength && c.bodies[c.zbody[z0] as usize].strength;
+    if strength && (z0 + 1..z0 + 4).any(|z| c.bodies[c.zbody[z] as usize].strength != with_strength)
+    {
         return false;
     }
     // Phase 1: the block's points, struct of arrays.
@@ -258,6 +265,16 @@ fn predict_block<const RZ: bool>(
     // Phase 2.
     let mut f = [V4::ZERO; 4];
     add_pressure_forces4(&g, p, &mut f);
+    if with_strength {
+        // Half-step deviator, as in `predict_zone`.
+        let (mut s0, mut mu0, mut y0) = (S4::default(), F4::ZERO, F4::ZERO);
+        for (l, st) in zstate.iter().enumerate() {
+            s0.set(l, &st.stress_dev);
+            (mu0.0[l], y0.0[l]) = (st.shear_modulus, st.yield_stress);
+        }
+        let s_half = predict_half_step_deviator4(&xh, &u0, &s0, mu0, y0, c.hdt, RZ);
+        add_stress_forces4(&g, &s_half, RZ, &mut f);
+    }
     let far = FarTables {
         prev: c.far_prev,
         next: c.far_next,
@@ -306,11 +323,9 @@ fn predict_range<const RZ: bool>(
     force: &mut [[Vec2; 4]],
 ) -> Option<(usize, ZoneFault)> {
     let mut fault = None;
-    // Whether any body has strength (else the blocks need not look the bodies up); with
-    // strength in every body no block can be taken.
+    // Whether any body has strength (else the blocks need not look the bodies up).
     let strength = c.bodies.iter().any(|b| b.strength);
-    let blocks =
-        c.viscosity.model == ViscosityModel::Tensor && !c.bodies.iter().all(|b| b.strength);
+    let blocks = c.viscosity.model == ViscosityModel::Tensor;
     for b in (0..pred.len()).step_by(4) {
         let e = (b + 4).min(pred.len());
         if blocks
