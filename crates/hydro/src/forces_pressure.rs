@@ -31,6 +31,20 @@ pub fn compute_half_step_energy(
     e0 - p0 * (v_half - v0) / mass + 0.5 * dt * heat_rate
 }
 
+/// [`compute_half_step_energy`] of four zones at once (one per lane), the same bits.
+#[inline(always)]
+pub(crate) fn compute_half_step_energy4(
+    e0: F4,
+    p0: F4,
+    v_half: F4,
+    v0: F4,
+    mass: F4,
+    dt: f64,
+    heat_rate: F4,
+) -> F4 {
+    e0 - p0 * (v_half - v0) / mass + 0.5 * dt * heat_rate
+}
+
 /// Add the pressure corner forces `P n_k` (N per unit depth; in r–z, per radian and unit radius).
 #[inline(always)]
 pub fn add_pressure_forces(g: &ZoneGeom, p: f64, f: &mut [Vec2; 4]) {
@@ -77,5 +91,28 @@ mod tests {
         let work: f64 = (0..4).map(|k| f[k].dot(u[k]) * dt).sum();
         let da = compute_zone_geometry(&x1, false).area - compute_zone_geometry(&x0, false).area;
         assert!((work - 2.0 * da).abs() < 1e-15, "{work} vs {}", 2.0 * da);
+    }
+
+    /// [`compute_half_step_energy4`] is [`compute_half_step_energy`] lane by lane, bit for
+    /// bit (values of mixed sizes and signs, whose rounding depends on the order).
+    #[test]
+    fn half_step_energy4_is_the_scalar_one_bit_for_bit() {
+        let mut v = 0.37f64;
+        let mut next = move || {
+            v = (v * 3.7 + 0.123).fract();
+            (v - 0.5) * 10f64.powi((v * 12.0) as i32 - 6)
+        };
+        for _ in 0..200 {
+            let lanes: [[f64; 6]; 4] = std::array::from_fn(|_| std::array::from_fn(|_| next()));
+            let f = |i: usize| F4(std::array::from_fn(|l| lanes[l][i]));
+            let m = F4(std::array::from_fn(|l| lanes[l][4].abs() + 1e-3));
+            let dt = next().abs();
+            let e4 = compute_half_step_energy4(f(0), f(1), f(2), f(3), m, dt, f(5));
+            for l in 0..4 {
+                let a = lanes[l];
+                let e = compute_half_step_energy(a[0], a[1], a[2], a[3], m.0[l], dt, a[5]);
+                assert_eq!(e.to_bits(), e4.0[l].to_bits());
+            }
+        }
     }
 }

@@ -31,7 +31,9 @@ use rayon::prelude::*;
 use crate::boundary::{compute_segment_forces, Boundaries};
 use crate::erosion::{is_degenerate, ErosionState};
 use crate::error::{HydroError, PointFault, ZoneFault};
-use crate::forces_pressure::{add_pressure_forces, add_pressure_forces4, compute_half_step_energy};
+use crate::forces_pressure::{
+    add_pressure_forces, add_pressure_forces4, compute_half_step_energy, compute_half_step_energy4,
+};
 use crate::geometry::{compute_char_length2, compute_zone_geometry, compute_zone_geometry4};
 use crate::hourglass::{add_tts_forces, add_tts_forces4, HourglassParams};
 use crate::lanes::{F4, V4};
@@ -240,27 +242,57 @@ fn predict_block<const RZ: bool>(
         &c.zvol[b.clone()],
     );
     let (zheat, zbody) = (&c.zheat[b.clone()], &c.zbody[b]);
-    for l in 0..4 {
-        let m = zmass[l];
-        let st = &zstate[l];
-        let volume = g.volume.0[l];
-        rho.0[l] = m / volume;
-        let e_half =
-            compute_half_step_energy(st.energy, st.pressure, volume, zvol[l], m, c.dt, zheat[l]);
-        let body = &c.bodies[zbody[l] as usize];
-        let (pl, cl) = match &body.material {
-            // What `Material::pressure_sound_speed` does for an ideal gas, called directly
-            // so that it inlines.
-            Material::IdealGas(gas) => gas.pressure_sound_speed(rho.0[l], e_half),
-            other => match other.pressure_sound_speed(st, rho.0[l], e_half) {
-                Ok(v) => v,
-                Err(_) => return false,
-            },
-        };
-        if !(pl.is_finite() && cl.is_finite()) {
+    // Four zones of one ideal-gas body: `compute_half_step_energy` and
+    // `IdealGas::pressure_sound_speed` lane by lane in vectors (the same operations in
+    // the same order); any other block calls them zone by zone below.
+    let gas = match &c.bodies[zbody[0] as usize].material {
+        Material::IdealGas(gas) if zbody.iter().all(|&b| b == zbody[0]) => Some(gas),
+        _ => None,
+    };
+    if let Some(gas) = gas {
+        let m = F4([zmass[0], zmass[1], zmass[2], zmass[3]]);
+        let e0 = F4([0, 1, 2, 3].map(|l| zstate[l].energy));
+        let p0 = F4([0, 1, 2, 3].map(|l| zstate[l].pressure));
+        let v0 = F4([zvol[0], zvol[1], zvol[2], zvol[3]]);
+        let heat = F4([zheat[0], zheat[1], zheat[2], zheat[3]]);
+        rho = m / g.volume;
+        let e_half = compute_half_step_energy4(e0, p0, g.volume, v0, m, c.dt, heat);
+        // `IdealGas::pressure_sound_speed`.
+        p = (gas.gamma - 1.0) * rho * e_half.max(F4::ZERO);
+        cs = (gas.gamma * p / rho).sqrt();
+        if !(0..4).all(|l| p.0[l].is_finite() && cs.0[l].is_finite()) {
             return false;
         }
-        (p.0[l], cs.0[l]) = (pl, cl);
+    } else {
+        for l in 0..4 {
+            let m = zmass[l];
+            let st = &zstate[l];
+            let volume = g.volume.0[l];
+            rho.0[l] = m / volume;
+            let e_half = compute_half_step_energy(
+                st.energy,
+                st.pressure,
+                volume,
+                zvol[l],
+                m,
+                c.dt,
+                zheat[l],
+            );
+            let body = &c.bodies[zbody[l] as usize];
+            let (pl, cl) = match &body.material {
+                // What `Material::pressure_sound_speed` does for an ideal gas, called directly
+                // so that it inlines.
+                Material::IdealGas(gas) => gas.pressure_sound_speed(rho.0[l], e_half),
+                other => match other.pressure_sound_speed(st, rho.0[l], e_half) {
+                    Ok(v) => v,
+                    Err(_) => return false,
+                },
+            };
+            if !(pl.is_finite() && cl.is_finite()) {
+                return false;
+            }
+            (p.0[l], cs.0[l]) = (pl, cl);
+        }
     }
     // Phase 2.
     let mut f = [V4::ZERO; 4];
