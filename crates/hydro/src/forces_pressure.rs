@@ -108,8 +108,7 @@ mod tests {
             let m = F4(std::array::from_fn(|l| lanes[l][4].abs() + 1e-3));
             let dt = next().abs();
             let e4 = compute_half_step_energy4(f(0), f(1), f(2), f(3), m, dt, f(5));
-            for l in 0..4 {
-                let a = lanes[l];
+            for (l, a) in lanes.iter().enumerate() {
                 let e = compute_half_step_energy(a[0], a[1], a[2], a[3], m.0[l], dt, a[5]);
                 assert_eq!(e.to_bits(), e4.0[l].to_bits());
             }

@@ -244,6 +244,9 @@ pub(crate) struct FarTables<'a> {
 
 /// "No far point" in [`FarTables`] (the mesh's `NONE`).
 pub(crate) const NO_POINT: u32 = crate::mesh::NONE;
+// `edge_limiter4` takes any index past the point arrays for NO_POINT: it must exceed every
+// point index.
+const _: () = assert!(NO_POINT == u32::MAX);
 
 /// [`edge_limiter`] of edge `k` of four zones at once (lane `l` zone `z0 + l`, points `x`,
 /// `u`, `1/|Δx_k|` `inv_len`), where `need` holds; 0 elsewhere. The same operations in the
@@ -268,20 +271,24 @@ pub(crate) fn edge_limiter4(
     }
     let (mut px, mut pu, mut nx, mut nu) = (V4::ZERO, V4::ZERO, V4::ZERO, V4::ZERO);
     let (mut has_p, mut has_n) = (M4::FALSE, M4::FALSE);
+    // An index past the point arrays, as NO_POINT is, counts as missing: one comparison
+    // per far point both tells a missing one and bounds the reads of x and u.
+    let n = far.x.len().min(far.u.len());
+    let (xs, us) = (&far.x[..n], &far.u[..n]);
     for l in 0..4 {
         if !act.get(l) {
             continue;
         }
         let i = 4 * (z0 + l) + k;
-        let (fp, fnx) = (far.prev[i], far.next[i]);
-        if fp != NO_POINT {
-            px.set(l, far.x[fp as usize]);
-            pu.set(l, far.u[fp as usize]);
+        let (fp, fnx) = (far.prev[i] as usize, far.next[i] as usize);
+        if fp < n {
+            px.set(l, xs[fp]);
+            pu.set(l, us[fp]);
             has_p.0[l] = !0;
         }
-        if fnx != NO_POINT {
-            nx.set(l, far.x[fnx as usize]);
-            nu.set(l, far.u[fnx as usize]);
+        if fnx < n {
+            nx.set(l, xs[fnx]);
+            nu.set(l, us[fnx]);
             has_n.0[l] = !0;
         }
     }
