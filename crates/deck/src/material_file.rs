@@ -9,7 +9,7 @@
 
 use std::path::{Path, PathBuf};
 
-use material::damage::{FailedVoids, GrowthModel, Microdamage, ThresholdFactor};
+use material::damage::{FailedVoids, GrowthModel, Microdamage, ThresholdFactor, VoidIntegrator};
 use material::flow::FlowRule;
 use material::ideal_gas::IdealGas;
 use material::jh2::Jh2;
@@ -403,6 +403,14 @@ impl Builder {
                         Some("gap") => FailedVoids::Gap,
                         _ => FailedVoids::Frozen,
                     };
+                let void_integrator = match self.opt_choice(
+                    &mut t,
+                    "void_integrator",
+                    &["backward_euler", "ros34pw2"],
+                )? {
+                    Some("ros34pw2") => VoidIntegrator::Ros34pw2,
+                    _ => VoidIntegrator::BackwardEuler,
+                };
                 t.finish()?;
                 Some(Microdamage {
                     xi0,
@@ -418,6 +426,7 @@ impl Builder {
                     growth,
                     threshold_factor,
                     failed_voids,
+                    void_integrator,
                 })
             }
         };

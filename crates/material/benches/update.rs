@@ -195,6 +195,7 @@ fn al1100(flow: FlowRule, growth: GrowthModel, temperature: TemperatureModel) ->
             growth,
             threshold_factor: ThresholdFactor::TwoThirds,
             failed_voids: material::damage::FailedVoids::Frozen,
+            void_integrator: material::damage::VoidIntegrator::BackwardEuler,
         }),
     }
 }

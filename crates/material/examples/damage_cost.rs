@@ -43,6 +43,7 @@ fn main() {
         growth: GrowthModel::Viscous,
         threshold_factor: ThresholdFactor::TwoThirds,
         failed_voids: material::damage::FailedVoids::Frozen,
+        void_integrator: material::damage::VoidIntegrator::BackwardEuler,
     };
     let m = MatrixProps {
         c1: 150e6,

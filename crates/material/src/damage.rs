@@ -49,6 +49,23 @@ pub enum FailedVoids {
     Gap,
 }
 
+/// How the viscous void solve integrates within a hydro step (a project choice, not in the
+/// seed: `docs/metal.md` step 5, `growth.rs`). The inertial law always uses
+/// [`VoidIntegrator::BackwardEuler`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum VoidIntegrator {
+    /// Backward-Euler sub-steps with second-order corrections (trapezoid, the stiff
+    /// exponential, Richardson), the step size controlled on the backward-Euler error
+    /// estimate (default; the sessions 1–4 integrator).
+    #[default]
+    BackwardEuler,
+    /// The ROS34PW2 Rosenbrock method (Rang & Angermann 2005: four stages, order 3,
+    /// L-stable, an embedded order-2 solution for the error estimate) on the smooth law of
+    /// the sub-step's regime; a sub-step that leaves its regime (rigid band, nucleation
+    /// threshold, a bound, the nucleation cap) is taken by the backward-Euler path instead.
+    Ros34pw2,
+}
+
 /// Microdamage parameters (Table 6.2 of the seed for Al 1100).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Microdamage {
@@ -78,6 +95,8 @@ pub struct Microdamage {
     pub threshold_factor: ThresholdFactor,
     /// What a failed point's voids do.
     pub failed_voids: FailedVoids,
+    /// The viscous void solve's integrator.
+    pub void_integrator: VoidIntegrator,
 }
 
 /// Largest void fraction the integrator evolves to (–). The hollow sphere degenerates as
@@ -480,6 +499,7 @@ pub(crate) mod fixtures {
             growth: GrowthModel::Viscous,
             threshold_factor: ThresholdFactor::TwoThirds,
             failed_voids: FailedVoids::Frozen,
+            void_integrator: VoidIntegrator::BackwardEuler,
         }
     }
 

@@ -46,7 +46,9 @@
 //! level, then the tolerance is loosened tenfold, at most [`MAX_LOOSENINGS`] times), so the
 //! hydro step is never limited and nothing returns NaN.
 
-use crate::damage::{GrowthModel, MatrixProps, Microdamage, VoidDrive, VoidState, XI_MAX};
+use crate::damage::{
+    GrowthModel, MatrixProps, Microdamage, VoidDrive, VoidIntegrator, VoidState, XI_MAX,
+};
 use crate::fastmath;
 use crate::hollow_sphere::{
     inertia_coefficients_logs, micro_inertia, threshold_shape_with, viscous_factor, ThresholdTable,
@@ -81,6 +83,46 @@ pub const MAX_LOOSENINGS: usize = 3;
 /// reference (smaller sub-steps where the doubling accepted).
 pub const STIFF_REJECT: f64 = 1.0;
 
+/// ROS34PW2 (Rang & Angermann, BIT Numer. Math. 45 (2005) 761–787, Table 2): the diagonal
+/// γ of the stage matrix.
+const ROW_GAMMA: f64 = 4.358_665_215_084_590e-1;
+/// ROS34PW2's stability function R(z) is negative for z < −2.8 (R(−10) = −0.13, R → 0 as
+/// z → −∞): on a growth (compaction) sub-step with `h ∂ξ̇_g/∂ξ` below this, the solution
+/// would step past the equilibrium σ̄m = ±σG into the rigid band, so the backward-Euler path
+/// (which stops on the near side, and has the stiff relaxation's exact linear solution)
+/// takes it.
+const ROW_Z_MIN: f64 = -2.5;
+/// ROS34PW2: α_ij (stage arguments `Y_i = y + Σ_j α_ij k_j`), rows 2–4.
+const ROW_ALPHA: [[f64; 3]; 3] = [
+    [8.717_330_430_169_180e-1, 0.0, 0.0],
+    [8.445_706_001_536_942e-1, -1.129_906_423_648_419e-1, 0.0],
+    [0.0, 0.0, 1.0],
+];
+/// ROS34PW2: γ_ij below the diagonal (`(I − γhJ) k_i = h f(Y_i) + hJ Σ_j γ_ij k_j`), rows 2–4.
+const ROW_GAMMAS: [[f64; 3]; 3] = [
+    [-8.717_330_430_169_180e-1, 0.0, 0.0],
+    [-9.033_805_701_304_408e-1, 5.418_067_238_809_533e-2, 0.0],
+    [
+        2.421_238_070_609_535e-1,
+        -1.223_250_583_904_515,
+        5.452_602_553_351_021e-1,
+    ],
+];
+/// ROS34PW2: weights of the order-3 solution (accepted).
+const ROW_B: [f64; 4] = [
+    2.421_238_070_609_535e-1,
+    -1.223_250_583_904_515,
+    1.545_260_255_335_102,
+    4.358_665_215_084_590e-1,
+];
+/// ROS34PW2: weights of the embedded order-2 solution (error estimate only).
+const ROW_BHAT: [f64; 4] = [
+    3.781_090_314_581_937e-1,
+    -9.604_229_221_242_318e-2,
+    0.5,
+    2.179_332_607_542_295e-1,
+];
+
 /// How a call integrates (the fixed mode exists for convergence tests).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Control {
@@ -96,6 +138,10 @@ pub(crate) enum Control {
     /// Backward Euler with the trapezoidal correction at `n` equal sub-steps.
     #[allow(dead_code)]
     FixedTrapezoid(usize),
+    /// ROS34PW2 at `n` equal sub-steps, every sub-step accepted (backward Euler where a
+    /// sub-step leaves its regime, counted in [`Stats::row_fallbacks`]).
+    #[allow(dead_code)]
+    FixedRow(usize),
 }
 
 /// Which acceptance paths the sub-step loop may use.
@@ -267,6 +313,26 @@ struct Rates {
     acc: f64,
     n_dot: f64,
     t_dot: f64,
+}
+
+/// The viscous law of one regime at one state, for the Rosenbrock sub-step: the rates of
+/// y = (ξ, T̂, n) and the Jacobian entries the stages use.
+#[derive(Clone, Copy, Debug)]
+struct RowEval {
+    /// The regime the rates are of: growth direction (+1, 0, −1) and nucleating.
+    regime: (i8, bool),
+    /// Hollow-sphere growth rate ξ̇_g.
+    v: f64,
+    /// ξ̇ = ξ̇_g + ξ̇_n, dT̂/dt, ξ̇_n.
+    f: [f64; 3],
+    /// ∂ξ̇_g/∂ξ: the relaxation rate of the growth law (< 0 towards its equilibrium).
+    j_g: f64,
+    /// ∂ξ̇/∂ξ, ∂ξ̇/∂T̂, ∂Ṫ̂/∂ξ, ∂Ṫ̂/∂T̂, ∂ξ̇_n/∂ξ.
+    j_xx: f64,
+    j_xt: f64,
+    j_tx: f64,
+    j_tt: f64,
+    j_nx: f64,
 }
 
 /// Result of the scalar growth solve.
@@ -898,6 +964,169 @@ impl<'a, F: Fn(f64) -> (f64, f64)> Ctx<'a, F> {
         Some((corrected, err_xi, err_t))
     }
 
+    /// The viscous law at `p` in `regime` (None: the regime at `p`, as [`Ctx::regime`]
+    /// finds it) — rates continued smoothly past the regime's edges (the growth law's drive
+    /// through zero, the activation formula below σn), so that Rosenbrock stages may sample
+    /// there. `None` where the state is outside (floor, ξ_max), σ̄m is not finite, or the
+    /// caller's closure gave its out-of-domain fallback (σ̄m = 0 with zero slope).
+    ///
+    /// The Jacobian entries are exact but for the wall-heating shape factor `k[C1 + C2
+    /// εp(r̂)^n]`, whose ξ-slope is left out of ∂Ṫ̂/∂ξ (ROS34PW2 keeps order 2 with any
+    /// Jacobian; the error estimate sees the rest).
+    fn row_eval(&self, p: &Pt, regime: Option<(i8, bool)>) -> Option<RowEval> {
+        let xi = p.xi;
+        if !(xi > self.floor && xi < XI_MAX && p.t.is_finite()) {
+            return None;
+        }
+        let (s, ds) = self.s_ds(xi);
+        if !(s.is_finite() && ds.is_finite()) || (s == 0.0 && ds == 0.0) {
+            return None;
+        }
+        let at = self.at_xi(xi);
+        let AtT {
+            f_t,
+            df_t,
+            eta,
+            deta,
+        } = self.at_t(p.t);
+        let g0 = self.f_value * at.b;
+        let sg = g0 * f_t;
+        let (dir, nuc) = match regime {
+            Some(r) => r,
+            None => {
+                let dir = if s > sg {
+                    1
+                } else if s < -sg {
+                    -1
+                } else {
+                    0
+                };
+                (dir, self.nucleating(s, p.n, xi))
+            }
+        };
+        let (ff, dff) = viscous_factor(xi);
+        let ef = eta * ff;
+        let dsg = self.f_value * f_t * at.db;
+        let (v, dv_dx, dv_dt) = match dir {
+            1 => {
+                let e = at.e_phi;
+                let v = e * (s - sg) / ef;
+                (
+                    v,
+                    e * (self.d.phi * (s - sg) + ds - dsg) / ef - v * dff / ff,
+                    -e * g0 * df_t / ef - v * deta / eta,
+                )
+            }
+            -1 => {
+                let v = (s + sg) / ef;
+                (
+                    v,
+                    (ds + dsg) / ef - v * dff / ff,
+                    g0 * df_t / ef - v * deta / eta,
+                )
+            }
+            _ => (0.0, 0.0, 0.0),
+        };
+        let (nd, dnd) = if nuc {
+            nucleation::rate_and_slope(self.d, xi, s, ds, self.sigma_n(), self.t_zone)
+        } else {
+            (0.0, 0.0)
+        };
+        let (mut q, mut dq_dx, mut dq_dt) = (0.0, 0.0, 0.0);
+        if v != 0.0 && self.m.omega != 0.0 {
+            // q = c (Y fT + η r) r, r = ρ̂ |ξ̇_g| with ρ̂ = (2/3)/(ξ(1−ξ)φq³)
+            let hp = self.heat(xi);
+            let r = hp.rate_per_xi_dot * v.abs();
+            q = hp.coef * (hp.y_wall * f_t + eta * r) * r;
+            let dq_dr = hp.coef * (hp.y_wall * f_t + 2.0 * eta * r);
+            let qw = self.d.q_wall;
+            let cbrt = xi.cbrt();
+            let phi_q = 1.0 + qw * (1.0 / cbrt - 1.0);
+            let dphi_q = -qw / (3.0 * cbrt * xi);
+            let dln_rho = -1.0 / xi + 1.0 / (1.0 - xi) - 3.0 * dphi_q / phi_q;
+            let dr_dv = hp.rate_per_xi_dot * v.signum();
+            dq_dx = dq_dr * (dr_dv * dv_dx + r * dln_rho);
+            dq_dt = hp.coef * (hp.y_wall * df_t + deta * r) * r + dq_dr * dr_dv * dv_dt;
+        }
+        Some(RowEval {
+            regime: (dir, nuc),
+            v,
+            f: [v + nd, q, nd],
+            j_g: dv_dx,
+            j_xx: dv_dx + dnd,
+            j_xt: dv_dt,
+            j_tx: dq_dx,
+            j_tt: dq_dt,
+            j_nx: dnd,
+        })
+    }
+
+    /// One ROS34PW2 sub-step of length h from `p` (whose law `e0` gives, the Jacobian taken
+    /// there): the order-3 state, its law, and the difference from the embedded order-2
+    /// solution on ξ and T̂ (absolute). `None` where a stage or the result leaves the domain,
+    /// the result is not in the regime of `p`, or it breaks a bound the backward-Euler path
+    /// treats as an event (ξ̇_n cap, T̂ falling, n falling): then that path takes the step.
+    fn row_step(&self, p: &Pt, e0: &RowEval, h: f64) -> Option<(Pt, RowEval, f64, f64)> {
+        // W = I − γhJ on (ξ, T̂) (2×2), n passive (its rate depends on ξ only)
+        let gh = ROW_GAMMA * h;
+        let (w11, w12, w21, w22) = (
+            1.0 - gh * e0.j_xx,
+            -gh * e0.j_xt,
+            -gh * e0.j_tx,
+            1.0 - gh * e0.j_tt,
+        );
+        let det = w11 * w22 - w12 * w21;
+        if !(det.is_finite() && det != 0.0) {
+            return None;
+        }
+        let mut k = [[0.0f64; 3]; 4];
+        for i in 0..4 {
+            let (fi, u) = if i == 0 {
+                (e0.f, [0.0; 3])
+            } else {
+                let mut y = [p.xi, p.t, p.n];
+                let mut u = [0.0; 3];
+                for j in 0..i {
+                    for c in 0..3 {
+                        y[c] += ROW_ALPHA[i - 1][j] * k[j][c];
+                        u[c] += ROW_GAMMAS[i - 1][j] * k[j][c];
+                    }
+                }
+                let yi = Pt {
+                    xi: y[0],
+                    v: 0.0,
+                    t: y[1],
+                    n: y[2],
+                };
+                (self.row_eval(&yi, Some(e0.regime))?.f, u)
+            };
+            let r0 = h * (fi[0] + e0.j_xx * u[0] + e0.j_xt * u[1]);
+            let r1 = h * (fi[1] + e0.j_tx * u[0] + e0.j_tt * u[1]);
+            let r2 = h * (fi[2] + e0.j_nx * u[0]);
+            let kx = (r0 * w22 - w12 * r1) / det;
+            let kt = (w11 * r1 - w21 * r0) / det;
+            k[i] = [kx, kt, r2 + gh * e0.j_nx * kx];
+        }
+        let comb = |w: &[f64; 4], c: usize| -> f64 { (0..4).map(|i| w[i] * k[i][c]).sum() };
+        let y1 = Pt {
+            xi: p.xi + comb(&ROW_B, 0),
+            v: 0.0,
+            t: p.t + comb(&ROW_B, 1),
+            n: p.n + comb(&ROW_B, 2),
+        };
+        let e_xi = (comb(&ROW_B, 0) - comb(&ROW_BHAT, 0)).abs();
+        let e_t = (comb(&ROW_B, 1) - comb(&ROW_BHAT, 1)).abs();
+        let n_ok = y1.n >= p.n && (y1.n == p.n || y1.n < self.d.xi_nm);
+        if !(n_ok && y1.t >= p.t && e_xi.is_finite() && e_t.is_finite()) {
+            return None;
+        }
+        let e1 = self.row_eval(&y1, None)?;
+        if e1.regime != e0.regime {
+            return None;
+        }
+        Some((Pt { v: e1.v, ..y1 }, e1, e_xi, e_t))
+    }
+
     /// True when `|σ̄m| = |s|` is below the cheap lower bound of σG at (ξ, T̂) (with a 1e-9
     /// relative margin): then `−σG < σ̄m < σG` for certain, without the threshold's
     /// evaluation ([`Microdamage::growth_threshold_lower_bound`]).
@@ -959,6 +1188,10 @@ pub(crate) struct Stats {
     pub cheap: usize,
     /// Of those, the ones accepted by the stiff-aware estimate (exponential correction).
     pub stiff: usize,
+    /// Accepted ROS34PW2 sub-steps.
+    pub row: usize,
+    /// ROS34PW2 attempts handed to the backward-Euler path (the sub-step left its regime).
+    pub row_fallbacks: usize,
 }
 
 /// `(σ̄m(ξ), dσ̄m/dξ)` for a closure that gives σ̄m only: the slope by a forward difference
@@ -1111,10 +1344,21 @@ pub(crate) fn advance_known_sigma_n<F: Fn(f64) -> (f64, f64)>(
             return Ok((out(&p), stats));
         }
         Control::Adaptive(r) => (r, None),
-        Control::FixedDoubled(n) | Control::FixedTrapezoid(n) => (RTOL, Some(dt / n.max(1) as f64)),
+        Control::FixedDoubled(n) | Control::FixedTrapezoid(n) | Control::FixedRow(n) => {
+            (RTOL, Some(dt / n.max(1) as f64))
+        }
     };
+    // The Rosenbrock sub-steps (viscous law only; `VoidIntegrator`), and the law at the
+    // last accepted state (the next sub-step's first stage).
+    let use_row = tau == 0.0
+        && match control {
+            Control::Adaptive(_) => d.void_integrator == VoidIntegrator::Ros34pw2,
+            Control::FixedRow(_) => true,
+            _ => false,
+        };
+    let mut row_last: Option<(Pt, RowEval)> = None;
     let mode = match control {
-        Control::FixedDoubled(_) => Mode::Doubled,
+        Control::FixedDoubled(_) | Control::FixedRow(_) => Mode::Doubled,
         Control::FixedTrapezoid(_) => Mode::Trapezoid,
         _ => Mode::Adaptive,
     };
@@ -1139,6 +1383,44 @@ pub(crate) fn advance_known_sigma_n<F: Fn(f64) -> (f64, f64)>(
             atol *= 10.0;
         }
         attempts += 1;
+        if use_row {
+            let e0 = match row_last {
+                Some((q, e)) if q == p => Some(e),
+                _ => ctx.row_eval(&p, None),
+            };
+            let e0 = e0.filter(|e| e.regime.0 == 0 || h * e.j_g >= ROW_Z_MIN);
+            match e0.and_then(|e0| ctx.row_step(&p, &e0, h)) {
+                Some((y1, e1, e_xi, e_t)) => {
+                    let scale_xi = atol + rtol * p.xi.max(y1.xi);
+                    let err = (e_xi / scale_xi).max(e_t / (ATOL_T + rtol * y1.t));
+                    if fixed.is_some() || err <= 1.0 || loosenings > MAX_LOOSENINGS {
+                        hint = (y1.xi - p.xi).abs() / h;
+                        stats.accepted += 1;
+                        stats.row += 1;
+                        p = y1;
+                        row_last = Some((y1, e1));
+                        t += h;
+                        // the estimate is O(h³): h ∝ err^{-1/3}
+                        h = if let Some(hf) = fixed {
+                            hf
+                        } else if loosenings > MAX_LOOSENINGS || err <= 0.0 {
+                            4.0 * h
+                        } else {
+                            h * (0.9 / err.cbrt()).clamp(1.0, 4.0)
+                        };
+                    } else {
+                        h *= if err.is_finite() {
+                            (0.9 / err.cbrt()).clamp(0.1, 0.5)
+                        } else {
+                            0.25
+                        };
+                        stats.rejected += 1;
+                    }
+                    continue;
+                }
+                None => stats.row_fallbacks += 1,
+            }
+        }
         let (coarse, fc, ra) = ctx.step(&p, h, hint * h)?;
         let dc = (coarse.xi - p.xi).abs();
         let scale_c = atol + rtol * coarse.xi.max(p.xi);
@@ -1365,6 +1647,90 @@ mod tests {
             st = run(d, m, &st, f, t_end / calls as f64, control);
         }
         st
+    }
+
+    /// The shipped Al 1100's void constants where they differ from the fixture
+    /// (`data/materials/al1100.toml`: h, m1; η_m 2e-3 Pa·s).
+    fn shipped_case(integrator: VoidIntegrator) -> (Microdamage, MatrixProps) {
+        (
+            Microdamage {
+                h: 7.54e-3,
+                m1: 10.3e-29,
+                void_integrator: integrator,
+                ..al1100()
+            },
+            MatrixProps {
+                eta_m: 2e-3,
+                ..al1100_matrix()
+            },
+        )
+    }
+
+    /// A metal-like load history: the aggregate mean stress of a matrix of bulk modulus K0
+    /// at the density ρ(t) = ρs0(1 − ξ0)(1 − ε̇t) (uniform expansion),
+    /// `σ̄m = −(1−ξ) K0 (1 − ρs0 (1−ξ)/ρ)` with its slope, in `calls` hydro steps of
+    /// `dt`; the end state and the summed sub-step counts.
+    #[allow(clippy::too_many_arguments)]
+    fn ramp(
+        d: &Microdamage,
+        m: &MatrixProps,
+        rate: f64,
+        dt: f64,
+        calls: usize,
+        control: Control,
+    ) -> (VoidState, Stats) {
+        let table = cached_table(m.n, d.xi0);
+        let k0 = 78.6e9;
+        let mut st = VoidState::initial(d, 300.0);
+        let mut total = Stats::default();
+        let drive = VoidDrive {
+            temperature: 300.0,
+            plastic_strain: 0.1,
+            plastic_strain_rate: rate,
+        };
+        for i in 0..calls {
+            let rho = m.rho_s0 * (1.0 - d.xi0) * (1.0 - rate * dt * (i + 1) as f64);
+            let f = move |x: f64| {
+                let a = m.rho_s0 * (1.0 - x) / rho;
+                (
+                    -(1.0 - x) * k0 * (1.0 - a),
+                    k0 * (1.0 - a) - (1.0 - x) * k0 * m.rho_s0 / rho,
+                )
+            };
+            let (out, s) =
+                advance_with_stats_slope(d, &table, m, &st, &drive, &f, dt, control).unwrap();
+            total.loosenings += s.loosenings;
+            total.accepted += s.accepted;
+            total.rejected += s.rejected;
+            total.row += s.row;
+            total.row_fallbacks += s.row_fallbacks;
+            st = out;
+        }
+        (st, total)
+    }
+
+    #[test]
+    fn explore_row() {
+        for (rate, dt, calls) in [(1e5, 1e-9, 700), (1e6, 2e-10, 400), (1e5, 5e-9, 140)] {
+            let (d_be, m) = shipped_case(VoidIntegrator::BackwardEuler);
+            let (d_row, _) = shipped_case(VoidIntegrator::Ros34pw2);
+            let (reference, rs) = ramp(&d_be, &m, rate, dt, calls, Control::Adaptive(RTOL * 1e-3));
+            eprintln!(
+                "rate {rate} dt {dt} calls {calls}: reference xi {:.6e} n {:.4e} T {:.3} {rs:?}",
+                reference.xi, reference.nucleated, reference.t_void
+            );
+            for (name, d) in [("BE", d_be), ("ROW", d_row)] {
+                for tol in [RTOL, RTOL * 0.3, RTOL * 0.1] {
+                    let (got, st) = ramp(&d, &m, rate, dt, calls, Control::Adaptive(tol));
+                    eprintln!(
+                        "  {name} tol {tol:.1e}: xi rel err {:.2e}, T err {:.3e} K, n rel {:.2e}; {st:?}",
+                        (got.xi - reference.xi).abs() / reference.xi,
+                        (got.t_void - reference.t_void).abs(),
+                        (got.nucleated - reference.nucleated).abs() / reference.nucleated.max(1e-30)
+                    );
+                }
+            }
+        }
     }
 
     /// The incremental threshold parts equal the direct ones to round-off (ξ within ±6 % of

@@ -1083,6 +1083,7 @@ pub(crate) fn al1100_test_metal() -> Metal {
             growth: GrowthModel::Viscous,
             threshold_factor: ThresholdFactor::TwoThirds,
             failed_voids: crate::damage::FailedVoids::Frozen,
+            void_integrator: crate::damage::VoidIntegrator::BackwardEuler,
         }),
     }
 }

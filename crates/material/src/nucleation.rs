@@ -51,6 +51,34 @@ pub fn rate(d: &Microdamage, xi: f64, sigma_m: f64, sigma_n: f64, temperature: f
     d.h / (1.0 - xi) * x.exp_m1()
 }
 
+/// ξ̇_n [4.38] and dξ̇_n/dξ along the aggregate stress σ̄m(ξ) = `sigma_m` (slope `ds`), the
+/// activation formula continued below σn (negative there): the smooth law of a nucleating
+/// sub-step, for the Rosenbrock integrator (`growth.rs`), which checks itself that the
+/// sub-step stays above the threshold. The exponent cap holds (slope 0 at the cap).
+#[inline]
+pub(crate) fn rate_and_slope(
+    d: &Microdamage,
+    xi: f64,
+    sigma_m: f64,
+    ds: f64,
+    sigma_n: f64,
+    temperature: f64,
+) -> (f64, f64) {
+    if d.h == 0.0 {
+        return (0.0, 0.0);
+    }
+    let kt = d.boltzmann * temperature.max(T_FLOOR);
+    let a = d.m1 * (sigma_m - sigma_n) / kt;
+    let g = d.h / (1.0 - xi);
+    if a >= MAX_EXPONENT {
+        let r = g * MAX_EXPONENT.exp_m1();
+        return (r, r / (1.0 - xi));
+    }
+    let em1 = a.exp_m1();
+    let r = g * em1;
+    (r, r / (1.0 - xi) + g * (em1 + 1.0) * (d.m1 / kt) * ds)
+}
+
 /// Implicit nucleation increment over a sub-step `h` starting from void fraction `xi1`
 /// (after the growth part of the sub-step): the `dn ≥ 0` with
 /// `dn = min(h ξ̇_n(ξ1 + dn, σ̄m(ξ1 + dn)), cap_left)` — nucleated voids decompress the
