@@ -299,3 +299,41 @@ fn failed_voids_option_is_gap_in_the_shipped_file_frozen_by_default_and_checked(
         "{e}"
     );
 }
+
+#[test]
+fn void_integrator_option_is_ros34pw2_in_the_shipped_file_backward_euler_by_default_and_checked() {
+    use material::damage::VoidIntegrator;
+    let path = root().join("data/materials/al1100.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let integrator = |text: &str| {
+        let m = deck::parse_material(text, Path::new("al1100.toml")).unwrap();
+        let Material::Metal(a) = m.material else {
+            panic!()
+        };
+        a.damage.unwrap().void_integrator
+    };
+    assert_eq!(integrator(&text), VoidIntegrator::Ros34pw2);
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("void_integrator = \"ros34pw2\""))
+        .expect("the shipped file names its choice");
+    assert_eq!(
+        integrator(&text.replace(line, "")),
+        VoidIntegrator::BackwardEuler
+    );
+    assert_eq!(
+        integrator(&text.replace(line, "void_integrator = \"backward_euler\"")),
+        VoidIntegrator::BackwardEuler
+    );
+    let bad = text.replace(line, "void_integrator = \"rk4\"");
+    let e = deck::parse_material(&bad, Path::new("al1100.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("damage.void_integrator")
+            && e.contains("ros34pw2")
+            && e.contains("backward_euler")
+            && e.contains("al1100.toml:"),
+        "{e}"
+    );
+}

@@ -35,6 +35,21 @@
 //! * otherwise (events, z ≥ 1, the inertial law) step doubling: one step of h against two of
 //!   h/2, and the Richardson extrapolation `2 y_{h/2} − y_h` is accepted.
 //!
+//! **ROS34PW2** (`[damage] void_integrator = "ros34pw2"`, [`VoidIntegrator::Ros34pw2`];
+//! viscous law only; `docs/performance.md`, session 5). Instead of the backward-Euler
+//! sub-step, the Rosenbrock method of Rang & Angermann (2005: four stages, order 3,
+//! L-stable, stiffly accurate, an embedded order-2 solution) on the smooth law of the
+//! sub-step's regime, y = (ξ, T̂, n), `ξ̇ = ξ̇_g(ξ, T̂) + ξ̇_n(ξ)`, `Ṫ̂ = q(ξ, ξ̇_g, T̂)`,
+//! `ṅ = ξ̇_n(ξ)`, with the Jacobian at the sub-step's start (dσ̄m/dξ from the closure, the
+//! threshold's slope in closed form, η, fT slopes; `Ctx::row_eval`). No Lie split. The error
+//! is the honest estimate of the accepted value's class: `|y₃ − ŷ₂|` (order 3 against the
+//! embedded order 2) on ξ and T̂ at the same scale and RTOL, and `h ∝ err^{-1/3}`. A sub-step
+//! goes to the backward-Euler path instead (its acceptance and sizing as above) where the
+//! Rosenbrock one cannot be trusted to stay in its regime: `h ∂ξ̇_g/∂ξ < ROW_Z_MIN` (R(z) < 0
+//! there: it would step past the equilibrium into the rigid band), a stage outside (floor,
+//! ξ_max) or past the closure's domain, a result in another regime (growth / rigid /
+//! compaction, nucleating or not), at the ξ_nm cap, with n or T̂ falling.
+//!
 //! Within a call the evaluations (closure, threshold parts, heating factors, fT, η) are
 //! memoised and taken incrementally from a reference point (`fastmath`).
 //!
@@ -85,7 +100,7 @@ pub const STIFF_REJECT: f64 = 1.0;
 
 /// ROS34PW2 (Rang & Angermann, BIT Numer. Math. 45 (2005) 761–787, Table 2): the diagonal
 /// γ of the stage matrix.
-const ROW_GAMMA: f64 = 4.358_665_215_084_590e-1;
+const ROW_GAMMA: f64 = 4.358_665_215_084_59e-1;
 /// ROS34PW2's stability function R(z) is negative for z < −2.8 (R(−10) = −0.13, R → 0 as
 /// z → −∞): on a growth (compaction) sub-step with `h ∂ξ̇_g/∂ξ` below this, the solution
 /// would step past the equilibrium σ̄m = ±σG into the rigid band, so the backward-Euler path
@@ -94,13 +109,13 @@ const ROW_GAMMA: f64 = 4.358_665_215_084_590e-1;
 const ROW_Z_MIN: f64 = -2.5;
 /// ROS34PW2: α_ij (stage arguments `Y_i = y + Σ_j α_ij k_j`), rows 2–4.
 const ROW_ALPHA: [[f64; 3]; 3] = [
-    [8.717_330_430_169_180e-1, 0.0, 0.0],
+    [8.717_330_430_169_18e-1, 0.0, 0.0],
     [8.445_706_001_536_942e-1, -1.129_906_423_648_419e-1, 0.0],
     [0.0, 0.0, 1.0],
 ];
 /// ROS34PW2: γ_ij below the diagonal (`(I − γhJ) k_i = h f(Y_i) + hJ Σ_j γ_ij k_j`), rows 2–4.
 const ROW_GAMMAS: [[f64; 3]; 3] = [
-    [-8.717_330_430_169_180e-1, 0.0, 0.0],
+    [-8.717_330_430_169_18e-1, 0.0, 0.0],
     [-9.033_805_701_304_408e-1, 5.418_067_238_809_533e-2, 0.0],
     [
         2.421_238_070_609_535e-1,
@@ -113,7 +128,7 @@ const ROW_B: [f64; 4] = [
     2.421_238_070_609_535e-1,
     -1.223_250_583_904_515,
     1.545_260_255_335_102,
-    4.358_665_215_084_590e-1,
+    4.358_665_215_084_59e-1,
 ];
 /// ROS34PW2: weights of the embedded order-2 solution (error estimate only).
 const ROW_BHAT: [f64; 4] = [
@@ -1709,28 +1724,174 @@ mod tests {
         (st, total)
     }
 
+    /// ROS34PW2 at fixed steps is third order: on the constant-overstress closed form
+    /// (ξ alone), and on a coupled smooth path with coalescence (φ = 20), wall heating
+    /// (ω = 0.9) and nucleation (σ̄m above σn throughout) against a 2560-step solution —
+    /// errors at N, 2N, 4N steps fall by 8 each, and no sub-step left its regime.
     #[test]
-    fn explore_row() {
-        for (rate, dt, calls) in [(1e5, 1e-9, 700), (1e6, 2e-10, 400), (1e5, 5e-9, 140)] {
+    fn ros34pw2_fixed_steps_are_third_order() {
+        let eta = 1e3;
+        let (d0, m) = constant_eta_case(eta);
+        let d = Microdamage {
+            void_integrator: VoidIntegrator::Ros34pw2,
+            ..d0
+        };
+        let dsig = 100e6;
+        let drive = |xi: f64| d.growth_threshold(&m, xi, 300.0) + dsig;
+        let t_end = 2.7e-5;
+        // from 1.5 ξ0: σG(ξ) has a cusp at ξ0 (its slope is not finite there; the first
+        // sub-step of a void at ξ0 goes to the backward-Euler path)
+        let xi_s = 1.5 * d.xi0;
+        let exact = viscous_closed_form(xi_s, dsig, eta, t_end);
+        let s0 = VoidState {
+            xi: xi_s,
+            ..VoidState::initial(&d, 300.0)
+        };
+        let table = cached_table(m.n, d.xi0);
+        let fixed = |dd: &Microdamage,
+                     mm: &MatrixProps,
+                     st: &VoidState,
+                     f: &dyn Fn(f64) -> f64,
+                     n: usize,
+                     dt: f64| {
+            let (out, stats) = advance_with_stats(
+                dd,
+                &table,
+                mm,
+                st,
+                &drive_at(300.0),
+                &f,
+                dt,
+                Control::FixedRow(n),
+            )
+            .unwrap();
+            assert_eq!(stats.row_fallbacks, 0, "n {n}: {stats:?} {out:?}");
+            assert_eq!(stats.row, n);
+            out
+        };
+        let errs: Vec<f64> = [20usize, 40, 80]
+            .iter()
+            .map(|&n| ((fixed(&d, &m, &s0, &drive, n, t_end).xi - exact) / exact).abs())
+            .collect();
+        let p1 = (errs[0] / errs[1]).log2();
+        let p2 = (errs[1] / errs[2]).log2();
+        eprintln!("closed form: errors {errs:?}, orders {p1:.3} {p2:.3}");
+        assert!(
+            (p1 - 3.0).abs() < 0.25 && (p2 - 3.0).abs() < 0.25,
+            "orders {p1} {p2}"
+        );
+        // coupled: the shipped constants (η at a 700 K wall ≈ 0.2 Pa·s), σ̄m linear in ξ
+        // and above both σG and σn: growth relaxing, nucleating, heating
+        // (nucleation made strong enough to matter here: test values of h and m1, the
+        // exponent ≈ 10 at 300 MPa over σn)
+        let (dc0, mc) = shipped_case(VoidIntegrator::Ros34pw2);
+        let dc = Microdamage {
+            h: 5.0,
+            m1: 1.4e-28,
+            ..dc0
+        };
+        let t_hat = 700.0;
+        let sc = VoidState {
+            xi: xi_s,
+            xi_dot: 0.0,
+            nucleated: 0.0,
+            t_void: t_hat,
+        };
+        let sn = nucleation::threshold(&dc, &mc, &drive_at(300.0));
+        let sg0 = dc.growth_threshold(&mc, xi_s, t_hat);
+        let k = 2e10;
+        let s_lin = move |xi: f64| sg0.max(sn) + 300e6 - k * (xi - xi_s);
+        let dt = 3e-10;
+        let reference = fixed(&dc, &mc, &sc, &s_lin, 640, dt);
+        let drop = s_lin(xi_s) - s_lin(reference.xi);
+        eprintln!("coupled reference {reference:?}; sigma_m fell {drop:.3e} Pa");
+        assert!(
+            reference.nucleated > 0.01 * reference.xi
+                && reference.xi > 3.0 * xi_s
+                && reference.t_void > t_hat + 1.0,
+            "{reference:?}"
+        );
+        assert!(s_lin(reference.xi) > sn, "left the nucleating regime");
+        let mut ex = Vec::new();
+        let mut et = Vec::new();
+        let mut en = Vec::new();
+        for n in [10usize, 20, 40] {
+            let got = fixed(&dc, &mc, &sc, &s_lin, n, dt);
+            ex.push(((got.xi - reference.xi) / (reference.xi - xi_s)).abs());
+            et.push(((got.t_void - reference.t_void) / (reference.t_void - t_hat)).abs());
+            en.push(((got.nucleated - reference.nucleated) / reference.nucleated).abs());
+        }
+        let order = |e: &[f64]| [(e[0] / e[1]).log2(), (e[1] / e[2]).log2()];
+        let (ox, ot, on) = (order(&ex), order(&et), order(&en));
+        eprintln!("coupled: xi errors {ex:?} orders {ox:?}; T {et:?} {ot:?}; n {en:?} {on:?}");
+        for o in ox.iter().chain(ot.iter()).chain(on.iter()) {
+            assert!((o - 3.0).abs() < 0.3, "orders xi {ox:?} T {ot:?} n {on:?}");
+        }
+    }
+
+    /// ROS34PW2 in adaptive mode against a tight reference (backward Euler at RTOL/1000) on
+    /// the shipped constants under uniform expansion (ε̇ = 1e5 1/s: nucleation to the cap,
+    /// growth with coalescence and heating to ξ ≈ 0.07, relaxing as the matrix unloads), in
+    /// hydro steps of 1 and 5 ns: at the same RTOL its error (the larger of |Δξ|/ξ and
+    /// |ΔT̂|/(T̂ − 300 K)) is no larger than backward Euler's, in fewer sub-step attempts,
+    /// and ten times tighter it is at least halved. On the closed-form growth of the
+    /// backward-Euler test it meets the same bound (1e-2) in one call and in twenty.
+    #[test]
+    fn ros34pw2_adaptive_matches_a_tight_reference_in_fewer_sub_steps() {
+        for (dt, calls) in [(1e-9, 700), (5e-9, 140)] {
             let (d_be, m) = shipped_case(VoidIntegrator::BackwardEuler);
             let (d_row, _) = shipped_case(VoidIntegrator::Ros34pw2);
+            let rate = 1e5;
             let (reference, rs) = ramp(&d_be, &m, rate, dt, calls, Control::Adaptive(RTOL * 1e-3));
-            eprintln!(
-                "rate {rate} dt {dt} calls {calls}: reference xi {:.6e} n {:.4e} T {:.3} {rs:?}",
-                reference.xi, reference.nucleated, reference.t_void
+            assert_eq!(rs.loosenings, 0);
+            assert!(
+                reference.xi > 0.03 && reference.nucleated == d_be.xi_nm,
+                "{reference:?}"
             );
-            for (name, d) in [("BE", d_be), ("ROW", d_row)] {
-                for tol in [RTOL, RTOL * 0.3, RTOL * 0.1] {
-                    let (got, st) = ramp(&d, &m, rate, dt, calls, Control::Adaptive(tol));
-                    eprintln!(
-                        "  {name} tol {tol:.1e}: xi rel err {:.2e}, T err {:.3e} K, n rel {:.2e}; {st:?}",
-                        (got.xi - reference.xi).abs() / reference.xi,
-                        (got.t_void - reference.t_void).abs(),
-                        (got.nucleated - reference.nucleated).abs() / reference.nucleated.max(1e-30)
-                    );
-                }
-            }
+            let err = |got: &VoidState| {
+                ((got.xi - reference.xi) / reference.xi)
+                    .abs()
+                    .max(((got.t_void - reference.t_void) / (reference.t_void - 300.0)).abs())
+            };
+            let (be, sb) = ramp(&d_be, &m, rate, dt, calls, Control::Adaptive(RTOL));
+            let (row, sr) = ramp(&d_row, &m, rate, dt, calls, Control::Adaptive(RTOL));
+            let (tight, st) = ramp(&d_row, &m, rate, dt, calls, Control::Adaptive(RTOL / 10.0));
+            let (eb, er, et) = (err(&be), err(&row), err(&tight));
+            eprintln!(
+                "dt {dt}: reference {reference:?}\n  BE {eb:.2e} {sb:?}\n  ROS34PW2 {er:.2e} {sr:?}\n  ROS34PW2 RTOL/10 {et:.2e} {st:?}"
+            );
+            assert!(
+                er <= eb,
+                "dt {dt}: ROS34PW2 error {er:.2e} above BE's {eb:.2e}"
+            );
+            // (global, over hundreds of calls, dominated by T̂: backward Euler's is 1.3e-2)
+            assert!(er < 40.0 * RTOL, "dt {dt}: error {er:.2e}");
+            assert!(
+                sr.accepted + sr.rejected < sb.accepted + sb.rejected,
+                "dt {dt}: attempts {sr:?} vs {sb:?}"
+            );
+            assert!(et < 0.5 * er, "dt {dt}: RTOL/10 error {et:.2e} vs {er:.2e}");
+            assert!(sr.row > sr.row_fallbacks);
         }
+        let eta = 1e3;
+        let (d0, m) = constant_eta_case(eta);
+        let d = Microdamage {
+            void_integrator: VoidIntegrator::Ros34pw2,
+            ..d0
+        };
+        let dsig = 100e6;
+        let drive = |xi: f64| d.growth_threshold(&m, xi, 300.0) + dsig;
+        let t_end = 2.7e-5;
+        let exact = viscous_closed_form(d.xi0, dsig, eta, t_end);
+        let s0 = VoidState::initial(&d, 300.0);
+        let one = run(&d, &m, &s0, &drive, t_end, Control::Adaptive(RTOL));
+        let twenty = run_steps(&d, &m, &s0, &drive, t_end, 20, Control::Adaptive(RTOL));
+        let (e1, e20) = (
+            ((one.xi - exact) / exact).abs(),
+            ((twenty.xi - exact) / exact).abs(),
+        );
+        eprintln!("closed form: ROS34PW2 relative error {e1:.2e} (one call), {e20:.2e} (20)");
+        assert!(e1 < 1e-2 && e20 < 1e-2);
     }
 
     /// The incremental threshold parts equal the direct ones to round-off (ξ within ±6 % of

@@ -77,7 +77,7 @@ fn al1100_shipped() -> material::metal::Metal {
             growth: GrowthModel::Viscous,
             threshold_factor: ThresholdFactor::TwoThirds,
             failed_voids: material::damage::FailedVoids::Gap,
-            void_integrator: material::damage::VoidIntegrator::BackwardEuler,
+            void_integrator: material::damage::VoidIntegrator::Ros34pw2,
         }),
     }
 }
