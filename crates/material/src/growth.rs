@@ -2274,11 +2274,16 @@ mod tests {
     /// at rest inside the rigid band −σG ≤ σ̄m ≤ σG. No NaN in either.
     #[test]
     fn huge_step_relaxes_to_the_equilibrium_without_overshoot() {
-        for growth in [GrowthModel::Viscous, GrowthModel::Inertial] {
+        for (growth, void_integrator) in [
+            (GrowthModel::Viscous, VoidIntegrator::BackwardEuler),
+            (GrowthModel::Viscous, VoidIntegrator::Ros34pw2),
+            (GrowthModel::Inertial, VoidIntegrator::BackwardEuler),
+        ] {
             let (d0, m) = constant_eta_case(1e-3);
             let d = Microdamage {
                 growth,
                 phi: 20.0,
+                void_integrator,
                 ..d0
             };
             let xi_s = 2e-4;
@@ -2345,7 +2350,17 @@ mod tests {
     /// nearer fracture; the end state still satisfies drive ≤ threshold (approach from below).
     #[test]
     fn huge_step_with_wall_heating() {
-        let d = Microdamage { h: 0.0, ..al1100() };
+        for void_integrator in [VoidIntegrator::BackwardEuler, VoidIntegrator::Ros34pw2] {
+            huge_step_with_wall_heating_with(void_integrator);
+        }
+    }
+
+    fn huge_step_with_wall_heating_with(void_integrator: VoidIntegrator) {
+        let d = Microdamage {
+            h: 0.0,
+            void_integrator,
+            ..al1100()
+        };
         let m = al1100_matrix();
         let xi_s = 2e-4;
         let k = 78.6e9;
@@ -2483,6 +2498,7 @@ mod tests {
             #[test]
             fn no_nan_for_valid_inputs(
                 inertial in any::<bool>(),
+                row in any::<bool>(),
                 two_over_sqrt3 in any::<bool>(),
                 lxi0 in -6.0f64..-2.5,
                 lxi_rel in -2.9f64..3.0,
@@ -2509,6 +2525,7 @@ mod tests {
                     h: 10f64.powf(lh),
                     growth: if inertial { GrowthModel::Inertial } else { GrowthModel::Viscous },
                     threshold_factor: if two_over_sqrt3 { ThresholdFactor::TwoOverSqrt3 } else { ThresholdFactor::TwoThirds },
+                    void_integrator: if row { VoidIntegrator::Ros34pw2 } else { VoidIntegrator::BackwardEuler },
                     ..al1100()
                 };
                 let m = MatrixProps { eta0: 10f64.powf(leta0), eta_m: 10f64.powf(leta_m), omega, n, ..al1100_matrix() };
@@ -2531,6 +2548,7 @@ mod tests {
             #[test]
             fn no_nan_with_a_metal_like_closure(
                 inertial in any::<bool>(),
+                row in any::<bool>(),
                 lxi_rel in -2.9f64..3.4,
                 rho_ratio in 0.7f64..1.3,
                 t_hat in 300.0f64..1200.0,
@@ -2540,6 +2558,7 @@ mod tests {
             ) {
                 let d = Microdamage {
                     growth: if inertial { GrowthModel::Inertial } else { GrowthModel::Viscous },
+                    void_integrator: if row { VoidIntegrator::Ros34pw2 } else { VoidIntegrator::BackwardEuler },
                     ..al1100()
                 };
                 let m = al1100_matrix();
