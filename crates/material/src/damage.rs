@@ -50,7 +50,7 @@ pub enum FailedVoids {
 }
 
 /// How the viscous void solve integrates within a hydro step (a project choice, not in the
-/// seed: `docs/metal.md` step 5, `growth.rs`). The inertial law always uses
+/// seed: `docs/metal.md` step 4, `growth.rs`). The inertial law always uses
 /// [`VoidIntegrator::BackwardEuler`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum VoidIntegrator {
