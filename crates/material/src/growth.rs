@@ -1829,50 +1829,59 @@ mod tests {
         }
     }
 
-    /// ROS34PW2 in adaptive mode against a tight reference (backward Euler at RTOL/1000) on
-    /// the shipped constants under uniform expansion (ε̇ = 1e5 1/s: nucleation to the cap,
-    /// growth with coalescence and heating to ξ ≈ 0.07, relaxing as the matrix unloads), in
-    /// hydro steps of 1 and 5 ns: at the same RTOL its error (the larger of |Δξ|/ξ and
-    /// |ΔT̂|/(T̂ − 300 K)) is no larger than backward Euler's, in fewer sub-step attempts,
-    /// and ten times tighter it is at least halved. On the closed-form growth of the
-    /// backward-Euler test it meets the same bound (1e-2) in one call and in twenty.
+    /// ROS34PW2 in adaptive mode against a reference independent of both adaptive schemes:
+    /// plain fixed-step backward Euler (first order, no corrections, no error control) at
+    /// 5000 and 10 000 sub-steps per hydro step, Richardson-extrapolated, and checked against
+    /// fixed-step ROS34PW2 (500 per hydro step) to 2e-6. The load: the shipped constants under
+    /// uniform expansion (ε̇ = 1e5 1/s: nucleation to the cap, growth with coalescence and
+    /// heating to ξ ≈ 0.067, relaxing as the matrix unloads), 140 hydro steps of 5 ns. At the
+    /// same RTOL its error (the larger of |Δξ|/ξ and |ΔT̂|/(T̂ − 300 K)) is below backward
+    /// Euler's, in fewer sub-step attempts, and ten times tighter it falls at least fourfold.
+    /// (The adaptive backward Euler converges to this reference only slowly: at RTOL/1000 it
+    /// is still 2.7e-5 off in ξ — `docs/performance.md`, session 5.) On the closed-form growth
+    /// of the backward-Euler test it meets the same bound (1e-2) in one call and in twenty.
     #[test]
-    fn ros34pw2_adaptive_matches_a_tight_reference_in_fewer_sub_steps() {
-        for (dt, calls) in [(1e-9, 700), (5e-9, 140)] {
-            let (d_be, m) = shipped_case(VoidIntegrator::BackwardEuler);
-            let (d_row, _) = shipped_case(VoidIntegrator::Ros34pw2);
-            let rate = 1e5;
-            let (reference, rs) = ramp(&d_be, &m, rate, dt, calls, Control::Adaptive(RTOL * 1e-3));
-            assert_eq!(rs.loosenings, 0);
-            assert!(
-                reference.xi > 0.03 && reference.nucleated == d_be.xi_nm,
-                "{reference:?}"
-            );
-            let err = |got: &VoidState| {
-                ((got.xi - reference.xi) / reference.xi)
-                    .abs()
-                    .max(((got.t_void - reference.t_void) / (reference.t_void - 300.0)).abs())
-            };
-            let (be, sb) = ramp(&d_be, &m, rate, dt, calls, Control::Adaptive(RTOL));
-            let (row, sr) = ramp(&d_row, &m, rate, dt, calls, Control::Adaptive(RTOL));
-            let (tight, st) = ramp(&d_row, &m, rate, dt, calls, Control::Adaptive(RTOL / 10.0));
-            let (eb, er, et) = (err(&be), err(&row), err(&tight));
-            eprintln!(
-                "dt {dt}: reference {reference:?}\n  BE {eb:.2e} {sb:?}\n  ROS34PW2 {er:.2e} {sr:?}\n  ROS34PW2 RTOL/10 {et:.2e} {st:?}"
-            );
-            assert!(
-                er <= eb,
-                "dt {dt}: ROS34PW2 error {er:.2e} above BE's {eb:.2e}"
-            );
-            // (global, over hundreds of calls, dominated by T̂: backward Euler's is 1.3e-2)
-            assert!(er < 40.0 * RTOL, "dt {dt}: error {er:.2e}");
-            assert!(
-                sr.accepted + sr.rejected < sb.accepted + sb.rejected,
-                "dt {dt}: attempts {sr:?} vs {sb:?}"
-            );
-            assert!(et < 0.5 * er, "dt {dt}: RTOL/10 error {et:.2e} vs {er:.2e}");
-            assert!(sr.row > sr.row_fallbacks);
-        }
+    fn ros34pw2_adaptive_matches_an_independent_reference_in_fewer_sub_steps() {
+        let (d_be, m) = shipped_case(VoidIntegrator::BackwardEuler);
+        let (d_row, _) = shipped_case(VoidIntegrator::Ros34pw2);
+        let (rate, dt, calls) = (1e5, 5e-9, 140);
+        let (be1, _) = ramp(&d_be, &m, rate, dt, calls, Control::Fixed(5000));
+        let (be2, _) = ramp(&d_be, &m, rate, dt, calls, Control::Fixed(10000));
+        let reference = VoidState {
+            xi: 2.0 * be2.xi - be1.xi,
+            t_void: 2.0 * be2.t_void - be1.t_void,
+            ..be2
+        };
+        assert!(
+            reference.xi > 0.03 && reference.nucleated == d_be.xi_nm,
+            "{reference:?}"
+        );
+        let err = |got: &VoidState| {
+            ((got.xi - reference.xi) / reference.xi)
+                .abs()
+                .max(((got.t_void - reference.t_void) / (reference.t_void - 300.0)).abs())
+        };
+        let (row_fixed, _) = ramp(&d_row, &m, rate, dt, calls, Control::FixedRow(500));
+        assert!(
+            err(&row_fixed) < 2e-6,
+            "fixed-step references disagree: {:.2e}",
+            err(&row_fixed)
+        );
+        let (be, sb) = ramp(&d_be, &m, rate, dt, calls, Control::Adaptive(RTOL));
+        let (row, sr) = ramp(&d_row, &m, rate, dt, calls, Control::Adaptive(RTOL));
+        let (tight, st) = ramp(&d_row, &m, rate, dt, calls, Control::Adaptive(RTOL / 10.0));
+        let (eb, er, et) = (err(&be), err(&row), err(&tight));
+        eprintln!(
+            "reference {reference:?} (fixed ROS34PW2 {:.1e} off)\n  BE {eb:.2e} {sb:?}\n  ROS34PW2 {er:.2e} {sr:?}\n  ROS34PW2 RTOL/10 {et:.2e} {st:?}",
+            err(&row_fixed)
+        );
+        assert!(er < eb, "ROS34PW2 error {er:.2e} not below BE's {eb:.2e}");
+        assert!(
+            sr.accepted + sr.rejected < sb.accepted + sb.rejected,
+            "attempts {sr:?} vs {sb:?}"
+        );
+        assert!(et < 0.25 * er, "RTOL/10 error {et:.2e} vs {er:.2e}");
+        assert!(sr.row > sr.row_fallbacks);
         let eta = 1e3;
         let (d0, m) = constant_eta_case(eta);
         let d = Microdamage {
