@@ -156,6 +156,24 @@ pub fn compute_char_length2(x: &[Vec2; 4], g: &ZoneGeom) -> f64 {
     num / den
 }
 
+/// [`compute_char_length2`] of four zones at once (lane `l` the zone with points `x[k]`
+/// lane `l` and geometry `g` lane `l`): the same operations in the same order, the
+/// comparison's branch a selection of the same values, so the same bits (the test
+/// `corrector_block_is_the_scalar_corrector_bit_for_bit` in step.rs).
+#[inline(always)]
+pub(crate) fn compute_char_length2_4(x: &[V4; 4], g: &ZoneGeom4) -> F4 {
+    let (mut num, mut den) = (F4::splat(f64::INFINITY), F4::splat(1.0));
+    for k in 0..4 {
+        let e2 = (x[(k + 1) & 3] - x[k]).length2();
+        let sa = g.side_area[k];
+        let n = 16.0 * sa * sa;
+        let take = (n * den).lt(num * e2);
+        num = take.select(n, num);
+        den = take.select(e2, den);
+    }
+    num / den
+}
+
 /// Characteristic length `min_k 4 A_k / |x_{k+1} − x_k|` (m).
 pub fn compute_char_length(x: &[Vec2; 4], g: &ZoneGeom) -> f64 {
     compute_char_length2(x, g).sqrt()

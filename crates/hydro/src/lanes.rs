@@ -155,6 +155,12 @@ impl F4 {
     cmp!(lt, <);
     cmp!(gt, >);
     cmp!(ge, >=);
+
+    /// [`f64::is_finite`], lane by lane (`|v| < ∞`, as the standard library tests it).
+    #[inline(always)]
+    pub fn finite(self) -> M4 {
+        self.abs().lt(F4::splat(f64::INFINITY))
+    }
 }
 
 impl Add for F4 {

@@ -503,6 +503,8 @@ fn point_fault(fault: &mut Option<(usize, PointFault)>, p: usize, f: PointFault)
     fault.get_or_insert((p, f));
 }
 
+mod correct4;
+
 /// Read-only inputs of the corrector (phases 5–6).
 struct CorrectCtx<'a> {
     quads: &'a [[u32; 4]],
@@ -640,8 +642,102 @@ struct ZoneSlices<'a> {
 
 /// Phases 5–6 for the zones `start..start + out.volume.len()`, in index order; returns the
 /// smallest time-step candidate and the first fault (lowest index) not absorbed by erosion.
+/// Where some body is an ideal gas the zones go by blocks of four
+/// ([`correct4::correct_block`]) where they can, by [`correct_zones`] otherwise.
 #[inline(always)]
 fn correct_range<const RZ: bool>(
+    c: &CorrectCtx,
+    erosion: &ErosionState,
+    start: usize,
+    out: ZoneSlices,
+) -> (DtCandidate, Option<(usize, ZoneFault)>) {
+    if !c
+        .bodies
+        .iter()
+        .any(|b| matches!(b.material, Material::IdealGas(_)))
+    {
+        return correct_zones::<RZ>(c, erosion, start, out);
+    }
+    let n = out.volume.len();
+    let ZoneSlices {
+        volume,
+        area,
+        state,
+        heat_rate,
+        q,
+    } = out;
+    let (area, state, heat_rate, q) = (
+        &mut area[..n],
+        &mut state[..n],
+        &mut heat_rate[..n],
+        &mut q[..n],
+    );
+    let (mut best, mut fault) = (DtCandidate::NONE, None);
+    for b in (0..n).step_by(4) {
+        let e = (b + 4).min(n);
+        let out = ZoneSlices {
+            volume: &mut volume[b..e],
+            area: &mut area[b..e],
+            state: &mut state[b..e],
+            heat_rate: &mut heat_rate[b..e],
+            q: &mut q[b..e],
+        };
+        if e == b + 4 {
+            if let Some(gas) = block_gases(c, erosion, start + b) {
+                if let Some(cand) = correct4::correct_block::<RZ>(c, start + b, &gas, out) {
+                    for cd in cand {
+                        best = best.min(cd);
+                    }
+                    continue;
+                }
+            }
+        }
+        // `correct_block` wrote nothing: the block's zones one by one.
+        let out = ZoneSlices {
+            volume: &mut volume[b..e],
+            area: &mut area[b..e],
+            state: &mut state[b..e],
+            heat_rate: &mut heat_rate[b..e],
+            q: &mut q[b..e],
+        };
+        let (bb, f) = correct_zones::<RZ>(c, erosion, start + b, out);
+        best = best.min(bb);
+        fault = first(fault, f);
+    }
+    (best, fault)
+}
+
+/// The gases of the four zones `z0..z0 + 4` when all four are live, unmarked ideal-gas
+/// zones (a block for [`correct4::correct_block`]); `None` otherwise.
+#[inline(always)]
+fn block_gases(
+    c: &CorrectCtx,
+    erosion: &ErosionState,
+    z0: usize,
+) -> Option<[material::ideal_gas::IdealGas; 4]> {
+    let mut gas = [material::ideal_gas::IdealGas {
+        gamma: 0.0,
+        cv: 0.0,
+    }; 4];
+    let zbody = &c.zbody[z0..z0 + 4];
+    for l in 0..4 {
+        let z = z0 + l;
+        if !erosion.live[z] || erosion.is_marked(z) {
+            return None;
+        }
+        match c.bodies[zbody[l] as usize].material {
+            Material::IdealGas(g) => gas[l] = g,
+            _ => return None,
+        }
+    }
+    Some(gas)
+}
+
+/// Phases 5–6 for the zones `start..start + out.volume.len()` one by one
+/// ([`correct_zone`]), in index order; returns the smallest time-step candidate and the
+/// first fault (lowest index) not absorbed by erosion.
+#[inline(always)]
+fn correct_zones<const RZ: bool>(
     c: &CorrectCtx,
     erosion: &ErosionState,
     start: usize,

@@ -15,6 +15,8 @@
 
 use material::ParamError;
 
+use crate::lanes::F4;
+
 /// What set a time step.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DtReason {
@@ -179,6 +181,46 @@ pub fn compute_zone_dt(
         DtCandidate::NONE
     };
     courant.min(vol)
+}
+
+/// [`compute_zone_dt`] of the four zones `zone..zone + 4` at once, lane `l` zone
+/// `zone + l` (the hydro corrector's blocks, [`crate::lanes`]): in each lane the same
+/// operations in the same order, the volume test and the choice between the two
+/// candidates selections of the values the scalar form picks (within one zone the volume
+/// candidate wins only when strictly smaller, as [`DtCandidate::min`] decides it), so the
+/// same bits. A change to one form must be made to the other.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn compute_zone_dt4(
+    zone: u32,
+    char_length2: F4,
+    wave_speed2: F4,
+    sound_speed: F4,
+    du_max: F4,
+    volume: F4,
+    volume_0: F4,
+    dt: f64,
+    controls: &Controls,
+    linear: f64,
+    quadratic: f64,
+) -> [DtCandidate; 4] {
+    let cq = linear * sound_speed + 2.0 * quadratic * du_max;
+    let c2 = wave_speed2.max(cq * cq).max(F4::splat(1e-300));
+    let courant = controls.cfl * controls.cfl * char_length2 / c2;
+    let dv = (volume - volume_0).abs();
+    let d = controls.cfl_volume * dt * volume / dv;
+    let vol = dv.gt(F4::ZERO).select(d * d, F4::splat(f64::INFINITY));
+    let take = vol.lt(courant);
+    let dt2 = take.select(vol, courant);
+    std::array::from_fn(|l| DtCandidate {
+        dt2: dt2.0[l],
+        zone: zone + l as u32,
+        reason: if take.get(l) {
+            DtReason::Volume
+        } else {
+            DtReason::Courant
+        },
+    })
 }
 
 /// The next step from the zones' best candidate, the growth limit and `dt_max`.
