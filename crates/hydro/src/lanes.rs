@@ -14,6 +14,32 @@ use core::ops::{Add, Div, Mul, Neg, Sub};
 
 use crate::vec2::Vec2;
 
+/// `four!(i => e)` is `[e, e, e, e]` with `i` = 0, 1, 2, 3, written out: the closure of
+/// `std::array::from_fn` is not always inlined into the AVX2 copies of the zone loops.
+macro_rules! four {
+    ($i:ident => $e:expr) => {
+        [
+            {
+                let $i = 0;
+                $e
+            },
+            {
+                let $i = 1;
+                $e
+            },
+            {
+                let $i = 2;
+                $e
+            },
+            {
+                let $i = 3;
+                $e
+            },
+        ]
+    };
+}
+pub(crate) use four;
+
 /// One `f64` per lane.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct F4(pub [f64; 4]);
@@ -239,6 +265,16 @@ impl V4 {
         x: F4::ZERO,
         y: F4::ZERO,
     };
+
+    /// The four vectors `v` as lanes 0–3 (a transposition: the x of each into `x`, the y
+    /// of each into `y`).
+    #[inline(always)]
+    pub fn from_lanes(v: [Vec2; 4]) -> V4 {
+        V4 {
+            x: F4([v[0].x, v[1].x, v[2].x, v[3].x]),
+            y: F4([v[0].y, v[1].y, v[2].y, v[3].y]),
+        }
+    }
 
     /// Lane `l` as a [`Vec2`].
     #[inline(always)]

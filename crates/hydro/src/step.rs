@@ -658,6 +658,18 @@ fn correct_range<const RZ: bool>(
     {
         return correct_zones::<RZ>(c, erosion, start, out);
     }
+    // Cut as in `correct_zones`, once for the range.
+    let (np, nz) = (c.u.len(), c.quads.len());
+    let c = &CorrectCtx {
+        xh: &c.xh[..np],
+        x1: &c.x1[..np],
+        u1: &c.u1[..np],
+        zbody: &c.zbody[..nz],
+        pred: &c.pred[..nz],
+        force: &c.force[..nz],
+        zmass: &c.zmass[..nz],
+        ..*c
+    };
     let n = out.volume.len();
     let ZoneSlices {
         volume,

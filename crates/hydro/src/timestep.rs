@@ -15,7 +15,7 @@
 
 use material::ParamError;
 
-use crate::lanes::F4;
+use crate::lanes::{four, F4};
 
 /// What set a time step.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -212,7 +212,7 @@ pub(crate) fn compute_zone_dt4(
     let vol = dv.gt(F4::ZERO).select(d * d, F4::splat(f64::INFINITY));
     let take = vol.lt(courant);
     let dt2 = take.select(vol, courant);
-    std::array::from_fn(|l| DtCandidate {
+    four!(l => DtCandidate {
         dt2: dt2.0[l],
         zone: zone + l as u32,
         reason: if take.get(l) {

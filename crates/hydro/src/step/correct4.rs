@@ -24,8 +24,9 @@ use material::ideal_gas::IdealGas;
 
 use super::{CorrectCtx, ZoneSlices};
 use crate::geometry::{compute_char_length2_4, compute_zone_geometry4};
-use crate::lanes::{F4, V4};
+use crate::lanes::{four, F4, V4};
 use crate::timestep::{compute_zone_dt4, DtCandidate};
+use crate::vec2::Vec2;
 
 /// [`super::corner_work`] of four zones, lane by lane.
 #[inline(always)]
@@ -49,24 +50,24 @@ pub(super) fn correct_block<const RZ: bool>(
     gas: &[IdealGas; 4],
     out: ZoneSlices,
 ) -> Option<[DtCandidate; 4]> {
-    let np = c.u.len();
-    let (xs1, xsh, us0, us1) = (&c.x1[..np], &c.xh[..np], &c.u[..np], &c.u1[..np]);
-    let mut x1 = [V4::ZERO; 4];
-    let mut xh = [V4::ZERO; 4];
-    let mut ubar = [V4::ZERO; 4];
-    let mut force = [V4::ZERO; 4];
     let b = z0..z0 + 4;
     let (quads, zforce) = (&c.quads[b.clone()], &c.force[b.clone()]);
-    for l in 0..4 {
-        let q = quads[l];
-        for k in 0..4 {
-            let p = q[k] as usize;
-            x1[k].set(l, xs1[p]);
-            xh[k].set(l, xsh[p]);
-            ubar[k].set(l, (us0[p] + us1[p]) * 0.5);
-            force[k].set(l, zforce[l][k]);
-        }
-    }
+    let (q0, q1, q2, q3) = (quads[0], quads[1], quads[2], quads[3]);
+    // The block's points, struct of arrays: corner `k` of the four zones as one `V4`.
+    let gather = |k: usize, a: &[Vec2]| {
+        V4::from_lanes([
+            a[q0[k] as usize],
+            a[q1[k] as usize],
+            a[q2[k] as usize],
+            a[q3[k] as usize],
+        ])
+    };
+    let x1: [V4; 4] = four!(k => gather(k, c.x1));
+    let xh: [V4; 4] = four!(k => gather(k, c.xh));
+    let ub = |p: u32| (c.u[p as usize] + c.u1[p as usize]) * 0.5;
+    let ubar: [V4; 4] = four!(k => V4::from_lanes([ub(q0[k]), ub(q1[k]), ub(q2[k]), ub(q3[k])]));
+    let force: [V4; 4] =
+        four!(k => V4::from_lanes([zforce[0][k], zforce[1][k], zforce[2][k], zforce[3][k]]));
     let g1 = compute_zone_geometry4(&x1, RZ);
     // The scalar form's common case (all four sides positive); anything else goes through
     // it, which decides with the NaN-ignoring minimum and names the fault.
@@ -80,21 +81,21 @@ pub(super) fn correct_block<const RZ: bool>(
     }
     let (zmass, pred) = (&c.zmass[b.clone()], &c.pred[b]);
     let (state, volume) = (&mut out.state[..4], &mut out.volume[..4]);
-    let m = F4(std::array::from_fn(|l| zmass[l]));
+    let m = F4(four!(l => zmass[l]));
     // Compatible work: ΔE = −Δt Σ_k F_k·ū_k (× r_k,½ in r–z) / m.
     let w = corner_work4(&force, &ubar, &xh, RZ);
     let inv_m = F4::splat(1.0) / m;
     let de = F4::splat(-c.dt) * w * inv_m;
     let rho1 = m / g1.volume;
     // `Material::update` of an ideal gas with `Work::Given(de)`, four lanes.
-    let e0 = std::array::from_fn(|l| state[l].energy);
+    let e0 = four!(l => state[l].energy);
     let new = IdealGas::update_given4(gas, e0, de.0, rho1.0);
     let p1 = F4(new.pressure);
     if !(new.ok && p1.finite().all()) {
         return None;
     }
-    let pz_p = F4(std::array::from_fn(|l| pred[l].pressure));
-    let v0 = F4(std::array::from_fn(|l| volume[l]));
+    let pz_p = F4(four!(l => pred[l].pressure));
+    let v0 = F4(four!(l => volume[l]));
     let heat = (de + pz_p * (g1.volume - v0) * inv_m) * c.inv_dt;
     // Phase 6: the candidates. The gas has no shear modulus: `K + 4μ/3` with μ = 0, as
     // `MaterialState::longitudinal_modulus` forms it.
@@ -103,7 +104,7 @@ pub(super) fn correct_block<const RZ: bool>(
     let c2 = cs * cs;
     let lm = F4(new.bulk_modulus) + 4.0 / 3.0 * F4::ZERO;
     let wave2 = lm.gt(c2 * rho).select(lm / rho, c2);
-    let du = F4(std::array::from_fn(|l| pred[l].du));
+    let du = F4(four!(l => pred[l].du));
     let cand = compute_zone_dt4(
         z0 as u32,
         compute_char_length2_4(&x1, &g1),
@@ -134,7 +135,6 @@ mod tests {
     use super::*;
     use crate::simulation::{BodyRt, Predicted};
     use crate::timestep::{Controls, DtReason};
-    use crate::vec2::Vec2;
     use crate::viscosity::ViscosityParams;
     use material::{Material, MaterialState};
 
