@@ -24,6 +24,9 @@
 //! viscosity, no fault), one zone per lane of `lanes.rs`'s struct-of-arrays values, each
 //! lane doing the scalar `predict_zone`'s operations in the same order (the same bits);
 //! any other zone, and every zone of a block that faults, goes through `predict_zone`.
+//! Phases 5–6 do the same for ideal-gas zones (`correct4::correct_block`: four live,
+//! unmarked gas zones, no fault; the same bits as `correct_zone`, which takes every other
+//! zone and every zone of a block that would fault).
 
 use material::{Increment, Material, MaterialState, Sym2, Work};
 use rayon::prelude::*;
