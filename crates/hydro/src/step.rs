@@ -577,6 +577,25 @@ struct CorrectCtx<'a> {
     vector: bool,
 }
 
+impl<'a> CorrectCtx<'a> {
+    /// The point arrays cut to one length and the zone arrays to another, so that one bounds
+    /// check per index covers all the arrays of its kind.
+    #[inline(always)]
+    fn cut(&self) -> CorrectCtx<'a> {
+        let (np, nz) = (self.u.len(), self.quads.len());
+        CorrectCtx {
+            xh: &self.xh[..np],
+            x1: &self.x1[..np],
+            u1: &self.u1[..np],
+            zbody: &self.zbody[..nz],
+            pred: &self.pred[..nz],
+            force: &self.force[..nz],
+            zmass: &self.zmass[..nz],
+            ..*self
+        }
+    }
+}
+
 /// The zone arrays phase 5 writes.
 struct ZoneOut<'a> {
     volume: &'a mut f64,
@@ -709,17 +728,7 @@ fn correct_range<const RZ: bool>(
         return correct_zones::<RZ>(c, erosion, start, out);
     }
     // Cut as in `correct_zones`, once for the range.
-    let (np, nz) = (c.u.len(), c.quads.len());
-    let c = &CorrectCtx {
-        xh: &c.xh[..np],
-        x1: &c.x1[..np],
-        u1: &c.u1[..np],
-        zbody: &c.zbody[..nz],
-        pred: &c.pred[..nz],
-        force: &c.force[..nz],
-        zmass: &c.zmass[..nz],
-        ..*c
-    };
+    let c = &c.cut();
     let n = out.volume.len();
     let ZoneSlices {
         volume,
@@ -805,19 +814,7 @@ fn correct_zones<const RZ: bool>(
     start: usize,
     out: ZoneSlices,
 ) -> (DtCandidate, Option<(usize, ZoneFault)>) {
-    // The point arrays cut to one length and the zone arrays to another, so that one bounds
-    // check per index covers all the arrays of its kind.
-    let (np, nz) = (c.u.len(), c.quads.len());
-    let c = &CorrectCtx {
-        xh: &c.xh[..np],
-        x1: &c.x1[..np],
-        u1: &c.u1[..np],
-        zbody: &c.zbody[..nz],
-        pred: &c.pred[..nz],
-        force: &c.force[..nz],
-        zmass: &c.zmass[..nz],
-        ..*c
-    };
+    let c = &c.cut();
     let (mut best, mut fault) = (DtCandidate::NONE, None);
     let it = out
         .volume

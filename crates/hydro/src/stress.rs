@@ -375,15 +375,9 @@ mod tests {
             for l in 0..4 {
                 let base = Vec2::new(0.5 + rnd(), rnd());
                 let h = 0.1 + rnd();
-                let mut x = [
-                    base,
-                    base + Vec2::new(h, 0.0),
-                    base + Vec2::new(h, h),
-                    base + Vec2::new(0.0, h),
-                ];
-                for xk in x.iter_mut() {
-                    *xk += Vec2::new(rnd() - 0.5, rnd() - 0.5) * (0.3 * h);
-                }
+                let mut x = crate::vec2::jittered_square(base, h, || {
+                    Vec2::new(rnd() - 0.5, rnd() - 0.5) * (0.3 * h)
+                });
                 let kind = (trial + l) % 4;
                 let om = 50.0 * (rnd() - 0.5);
                 let mut jitter = || Vec2::new(rnd() - 0.5, rnd() - 0.5) * 20.0;

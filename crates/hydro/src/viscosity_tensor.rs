@@ -418,15 +418,9 @@ mod tests {
             for l in 0..4 {
                 let base = Vec2::new(1.0 + rng.next(), rng.next());
                 let h = 0.1 + rng.next();
-                let mut x = [
-                    base,
-                    base + Vec2::new(h, 0.0),
-                    base + Vec2::new(h, h),
-                    base + Vec2::new(0.0, h),
-                ];
-                for xk in x.iter_mut() {
-                    *xk += Vec2::new(rng.next() - 0.5, rng.next() - 0.5) * (0.3 * h);
-                }
+                let mut x = crate::vec2::jittered_square(base, h, || {
+                    Vec2::new(rng.next() - 0.5, rng.next() - 0.5) * (0.3 * h)
+                });
                 if trial % 7 == 3 && l == 1 {
                     // Point 1 on the straight line from point 0 to point 2.
                     x[1] = (x[0] + x[2]) * 0.5;

@@ -1614,6 +1614,19 @@ mod tests {
 
     /// A material with constant viscosity (η0 = ηm), no heating (ω = 0), no coalescence
     /// (φ = 0), no nucleation: the growth law is exactly `η F(ξ) ξ̇ = σ̄m − σG(ξ)`.
+    /// The ROS34PW2 tests' constant-overstress case: η (Pa s), σ̄m − σG (Pa), end time (s).
+    const ROS_CASE: (f64, f64, f64) = (1e3, 100e6, 2.7e-5);
+
+    /// [`constant_eta_case`] with the ROS34PW2 integrator.
+    fn ros_constant_eta_case(eta: f64) -> (Microdamage, MatrixProps) {
+        let (d, m) = constant_eta_case(eta);
+        let d = Microdamage {
+            void_integrator: VoidIntegrator::Ros34pw2,
+            ..d
+        };
+        (d, m)
+    }
+
     fn constant_eta_case(eta: f64) -> (Microdamage, MatrixProps) {
         let d = Microdamage {
             phi: 0.0,
@@ -1730,15 +1743,9 @@ mod tests {
     /// errors at N, 2N, 4N steps fall by 8 each, and no sub-step left its regime.
     #[test]
     fn ros34pw2_fixed_steps_are_third_order() {
-        let eta = 1e3;
-        let (d0, m) = constant_eta_case(eta);
-        let d = Microdamage {
-            void_integrator: VoidIntegrator::Ros34pw2,
-            ..d0
-        };
-        let dsig = 100e6;
+        let (eta, dsig, t_end) = ROS_CASE;
+        let (d, m) = ros_constant_eta_case(eta);
         let drive = |xi: f64| d.growth_threshold(&m, xi, 300.0) + dsig;
-        let t_end = 2.7e-5;
         // from 1.5 ξ0: σG(ξ) has a cusp at ξ0 (its slope is not finite there; the first
         // sub-step of a void at ξ0 goes to the backward-Euler path)
         let xi_s = 1.5 * d.xi0;
@@ -1882,15 +1889,9 @@ mod tests {
         );
         assert!(et < 0.25 * er, "RTOL/10 error {et:.2e} vs {er:.2e}");
         assert!(sr.row > sr.row_fallbacks);
-        let eta = 1e3;
-        let (d0, m) = constant_eta_case(eta);
-        let d = Microdamage {
-            void_integrator: VoidIntegrator::Ros34pw2,
-            ..d0
-        };
-        let dsig = 100e6;
+        let (eta, dsig, t_end) = ROS_CASE;
+        let (d, m) = ros_constant_eta_case(eta);
         let drive = |xi: f64| d.growth_threshold(&m, xi, 300.0) + dsig;
-        let t_end = 2.7e-5;
         let exact = viscous_closed_form(d.xi0, dsig, eta, t_end);
         let s0 = VoidState::initial(&d, 300.0);
         let one = run(&d, &m, &s0, &drive, t_end, Control::Adaptive(RTOL));

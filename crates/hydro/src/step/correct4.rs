@@ -225,15 +225,7 @@ mod tests {
             for l in 0..4 {
                 let base = Vec2::new(0.2 + rng.next(), rng.next());
                 let h = 0.05 + 0.2 * rng.next();
-                let mut x = [
-                    base,
-                    base + Vec2::new(h, 0.0),
-                    base + Vec2::new(h, h),
-                    base + Vec2::new(0.0, h),
-                ];
-                for xk in x.iter_mut() {
-                    *xk += rng.vec(0.3 * h);
-                }
+                let mut x = crate::vec2::jittered_square(base, h, || rng.vec(0.3 * h));
                 if trial % 11 == 5 && l == 2 {
                     // An inverted zone: points 1 and 3 swapped.
                     x.swap(1, 3);
