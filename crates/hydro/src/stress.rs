@@ -375,7 +375,7 @@ mod tests {
             for l in 0..4 {
                 let base = Vec2::new(0.5 + rnd(), rnd());
                 let h = 0.1 + rnd();
-                let mut x = crate::vec2::jittered_square(base, h, || {
+                let x = crate::vec2::jittered_square(base, h, || {
                     Vec2::new(rnd() - 0.5, rnd() - 0.5) * (0.3 * h)
                 });
                 let kind = (trial + l) % 4;
