@@ -34,6 +34,8 @@ pub(crate) mod simd;
 pub mod simulation;
 pub mod step;
 pub mod stress;
+#[cfg(test)]
+pub(crate) mod testing;
 pub mod timestep;
 pub mod tracer;
 pub mod vec2;

@@ -359,13 +359,8 @@ mod tests {
     #[test]
     fn block_kernels_are_the_scalar_ones_bit_for_bit() {
         use crate::geometry::compute_zone_geometry4;
-        let mut seed = 987654321u64;
-        let mut rnd = move || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::testing::Lcg(987654321);
+        let mut rnd = move || rng.next();
         let (mut rotated, mut scaled, mut kept) = (0, 0, 0);
         for trial in 0..400 {
             let rz = trial % 2 == 1;
@@ -375,7 +370,7 @@ mod tests {
             for l in 0..4 {
                 let base = Vec2::new(0.5 + rnd(), rnd());
                 let h = 0.1 + rnd();
-                let x = crate::vec2::jittered_square(base, h, || {
+                let x = crate::testing::jittered_square(base, h, || {
                     Vec2::new(rnd() - 0.5, rnd() - 0.5) * (0.3 * h)
                 });
                 let kind = (trial + l) % 4;

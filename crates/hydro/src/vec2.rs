@@ -144,19 +144,3 @@ impl Div<f64> for Vec2 {
         }
     }
 }
-
-/// Tests: the square of side `h` with its first corner at `base`, counter-clockwise, each corner
-/// moved by `jitter()` (called once per corner, in corner order).
-#[cfg(test)]
-pub(crate) fn jittered_square(base: Vec2, h: f64, mut jitter: impl FnMut() -> Vec2) -> [Vec2; 4] {
-    let mut x = [
-        base,
-        base + Vec2::new(h, 0.0),
-        base + Vec2::new(h, h),
-        base + Vec2::new(0.0, h),
-    ];
-    for xk in x.iter_mut() {
-        *xk += jitter();
-    }
-    x
-}

@@ -370,17 +370,7 @@ mod tests {
         );
     }
 
-    /// A small deterministic generator for the test zones (no `rand` dependency).
-    struct Lcg(u64);
-    impl Lcg {
-        fn next(&mut self) -> f64 {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
+    use crate::testing::{jittered_square, Lcg};
 
     /// The block kernels ([`add_tensor_viscosity4`] with the block geometry, pressure and
     /// TTS forces) give the same bits as the scalar ones zone by zone, over zones that
@@ -418,7 +408,7 @@ mod tests {
             for l in 0..4 {
                 let base = Vec2::new(1.0 + rng.next(), rng.next());
                 let h = 0.1 + rng.next();
-                let mut x = crate::vec2::jittered_square(base, h, || {
+                let mut x = jittered_square(base, h, || {
                     Vec2::new(rng.next() - 0.5, rng.next() - 0.5) * (0.3 * h)
                 });
                 if trial % 7 == 3 && l == 1 {

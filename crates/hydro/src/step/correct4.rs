@@ -138,20 +138,7 @@ mod tests {
     use crate::viscosity::ViscosityParams;
     use material::{Material, MaterialState};
 
-    /// A small deterministic generator for the test zones (no `rand` dependency).
-    struct Lcg(u64);
-    impl Lcg {
-        fn next(&mut self) -> f64 {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
-        fn vec(&mut self, s: f64) -> Vec2 {
-            Vec2::new(self.next() - 0.5, self.next() - 0.5) * s
-        }
-    }
+    use crate::testing::{jittered_square, Lcg};
 
     fn state_bits(s: &MaterialState) -> Vec<u64> {
         let d = &s.stress_dev;
@@ -225,7 +212,7 @@ mod tests {
             for l in 0..4 {
                 let base = Vec2::new(0.2 + rng.next(), rng.next());
                 let h = 0.05 + 0.2 * rng.next();
-                let mut x = crate::vec2::jittered_square(base, h, || rng.vec(0.3 * h));
+                let mut x = jittered_square(base, h, || rng.vec(0.3 * h));
                 if trial % 11 == 5 && l == 2 {
                     // An inverted zone: points 1 and 3 swapped.
                     x.swap(1, 3);
