@@ -746,7 +746,7 @@ fn correct_range<const RZ: bool>(
     let (mut best, mut fault) = (DtCandidate::NONE, None);
     for b in (0..n).step_by(4) {
         let e = (b + 4).min(n);
-        let out = ZoneSlices {
+        let mut out = ZoneSlices {
             volume: &mut volume[b..e],
             area: &mut area[b..e],
             state: &mut state[b..e],
@@ -755,7 +755,7 @@ fn correct_range<const RZ: bool>(
         };
         if e == b + 4 {
             if let Some(gas) = block_gases(c, erosion, start + b) {
-                if let Some(cand) = correct4::correct_block::<RZ>(c, start + b, &gas, out) {
+                if let Some(cand) = correct4::correct_block::<RZ>(c, start + b, &gas, &mut out) {
                     for cd in cand {
                         best = best.min(cd);
                     }
@@ -764,13 +764,6 @@ fn correct_range<const RZ: bool>(
             }
         }
         // `correct_block` wrote nothing: the block's zones one by one.
-        let out = ZoneSlices {
-            volume: &mut volume[b..e],
-            area: &mut area[b..e],
-            state: &mut state[b..e],
-            heat_rate: &mut heat_rate[b..e],
-            q: &mut q[b..e],
-        };
         let (bb, f) = correct_zones::<RZ>(c, erosion, start + b, out);
         best = best.min(bb);
         fault = first(fault, f);

@@ -48,7 +48,7 @@ pub(super) fn correct_block<const RZ: bool>(
     c: &CorrectCtx,
     z0: usize,
     gas: &[IdealGas; 4],
-    out: ZoneSlices,
+    out: &mut ZoneSlices,
 ) -> Option<[DtCandidate; 4]> {
     let b = z0..z0 + 4;
     let (quads, zforce) = (&c.quads[b.clone()], &c.force[b.clone()]);
@@ -309,7 +309,7 @@ mod tests {
                 vec![0.0; 4],
                 vec![0.0; 4],
             );
-            let out = ZoneSlices {
+            let mut out = ZoneSlices {
                 volume: &mut b_out.0,
                 area: &mut b_out.1,
                 state: &mut b_out.2,
@@ -317,9 +317,9 @@ mod tests {
                 q: &mut b_out.4,
             };
             let block = if rz {
-                correct_block::<true>(&c, 0, &gas, out)
+                correct_block::<true>(&c, 0, &gas, &mut out)
             } else {
-                correct_block::<false>(&c, 0, &gas, out)
+                correct_block::<false>(&c, 0, &gas, &mut out)
             };
             let Some(cand) = block else {
                 assert!(
